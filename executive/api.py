@@ -1,0 +1,174 @@
+"""The executive's operations as Python functions (the CLIs and the evaluation call these).
+
+Each takes a :class:`executive.wiring.Session` and runs a tree built from the subtrees::
+
+    session = open_session("hrl_lab", "/tmp/store.sqlite", image_size=(160, 120))
+    tour(session, "rocker_switch")
+    train(session, "rocker_switch", max_visits=4)
+    result = operate(session, "rocker_switch", "rocker.on", tries=3, tag="trial-1")
+    result.tries                      # executions it took
+    session.store.discard("trial-1")  # forget what the trial learned
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+from executive.context import Context
+from executive.loader import load_tree
+from executive.runner import RunResult, run_tree
+from executive.subtrees import BuildEnv, operate as operate_tree, tour as tour_tree
+from executive.subtrees import training as training_tree
+from executive.tracing import Tracer
+from executive.nodes.select import STRATEGIES
+from learning.errors import ConfigError, HomeskillsError, RobotError
+from skills.params import did_you_mean
+
+__all__ = ["OperateResult", "DeviceProgress", "tour", "train", "operate", "run_file",
+           "progress", "tour_devices"]
+
+
+@dataclass
+class OperateResult:
+    """One operation of a device with retry."""
+
+    device: str
+    skill: str
+    success: bool
+    tries: int                        # skill executions (1 = first-try success)
+    reason: str
+    run: RunResult
+
+
+@dataclass
+class DeviceProgress:
+    """Labels and convergence of one device, as the store holds them."""
+
+    device: str
+    labels: dict[str, tuple[int, int]] = field(default_factory=dict)  # skill -> (neg, pos)
+    converged: dict[str, tuple[bool, ...]] = field(default_factory=dict)
+
+    @property
+    def poses_done(self) -> int:
+        return sum(sum(flags) for flags in self.converged.values())
+
+    @property
+    def poses_total(self) -> int:
+        return sum(len(flags) for flags in self.converged.values())
+
+
+def _run(session, root, context: Context, trace: str | Path | Tracer | None) -> RunResult:
+    tracer = trace if isinstance(trace, Tracer) else Tracer(trace, clock=_clock(session))
+    try:
+        result = run_tree(root, context=context, tracer=tracer, **session.handles())
+    finally:
+        if not isinstance(trace, Tracer):
+            tracer.close()
+    return result
+
+
+def _clock(session):
+    robot = session.robot
+    return robot.time if robot is not None and hasattr(robot, "time") else None
+
+
+def _check(result: RunResult, what: str) -> None:
+    if result.interrupted:
+        raise KeyboardInterrupt
+    if result.fault:
+        raise RobotError(f"{what} stopped: {result.fault}")
+
+
+def tour_devices(session, device: str | None = None) -> list[str]:
+    """The devices of the home's tour (or just ``device``, checked)."""
+    names = [stop.device for stop in session.home.tour]
+    if device is None:
+        return names
+    if device not in names:
+        raise ConfigError(f"device '{device}' is not on the tour of home '{session.home.name}'"
+                          f"{did_you_mean(device, names)} (tour: {', '.join(names)})")
+    return [device]
+
+
+def progress(session, device: str) -> DeviceProgress:
+    """What the store holds for ``device`` now."""
+    info = session.store.device(device)
+    return DeviceProgress(device, {s: session.store.counts(device, s) for s in info.skills},
+                          dict(info.converged))
+
+
+def tour(session, device: str | None = None, *, max_attempts: int = 30,
+         trace: str | Path | Tracer | None = None) -> list[DeviceProgress]:
+    """Home-tour initialization of every tour device (or one); returns what it stored."""
+    env = BuildEnv(session.home, session.registry)
+    done = []
+    for name in tour_devices(session, device):
+        result = _run(session, tour_tree(env, name, max_attempts=max_attempts,
+                                         sigma=session.settings.tour_sigma),
+                      Context(origin="tour"), trace)
+        _check(result, f"tour of '{name}'")
+        if not result.ok:
+            counts = progress(session, name).labels
+            raise RobotError(f"tour of '{name}' did not get a success and a failure of each "
+                             f"skill in {max_attempts} attempts: " +
+                             ", ".join(f"{s} {p}+/{n}-" for s, (n, p) in counts.items()))
+        done.append(progress(session, name))
+    return done
+
+
+def train(session, device: str | None = None, *, max_visits: int = 100,
+          labels: int | None = None, strategy: str | None = None,
+          trace: str | Path | Tracer | None = None,
+          on_visit: Callable[[DeviceProgress], None] | None = None) -> list[DeviceProgress]:
+    """Practise each device (or one) until its poses converge or ``max_visits`` visits.
+
+    Resumable: convergence and examples live in the store. ``strategy`` (active / closest /
+    random) replaces active learning, for baselines. ``on_visit`` is called after each visit.
+    """
+    if strategy is not None and strategy not in STRATEGIES[:3]:
+        raise ConfigError(f"unknown strategy '{strategy}'{did_you_mean(strategy, STRATEGIES[:3])}")
+    env = BuildEnv(session.home, session.registry)
+    labels = labels or session.settings.labels_per_visit
+    out = []
+    for name in tour_devices(session, device):
+        session.store.device(name)            # a clear error when the tour has not stored it
+        visits = 0
+        context = Context(origin="practice", strategy=strategy)   # keeps the round-robin
+        while visits < max_visits:
+            root = training_tree(env, name, max_visits=1, labels=labels)
+            result = _run(session, root, context, trace)
+            _check(result, f"training of '{name}'")
+            visits += 1
+            state = progress(session, name)
+            if on_visit is not None:
+                on_visit(state)
+            if state.poses_done == state.poses_total:
+                break
+        out.append(progress(session, name))
+    return out
+
+
+def operate(session, device: str, skill: str, *, tries: int = 3, strategy: str = "mode",
+            tag: str = "", trace: str | Path | Tracer | None = None) -> OperateResult:
+    """Drive to ``device`` and run ``skill`` with retry; every outcome goes into the store
+    (origin 'runtime', tagged ``tag`` so an evaluation can discard a trial's data)."""
+    if skill not in session.registry:
+        session.registry.get(skill)           # raises PluginError naming what exists
+    context = Context(origin="runtime", tag=tag)
+    root = operate_tree(BuildEnv(session.home, session.registry), device, skill, tries=tries,
+                        strategy=strategy)
+    result = _run(session, root, context, trace)
+    _check(result, f"operating '{device}'")
+    state = context.state(device, skill)
+    reason = state.outcome.reason if state.outcome is not None else result.message
+    return OperateResult(device, skill, result.ok, state.tries, reason, result)
+
+
+def run_file(session, path: str | Path, *, tag: str = "",
+             trace: str | Path | Tracer | None = None) -> tuple[RunResult, Context]:
+    """Validate and run a YAML task tree; outcomes are stored with origin 'runtime'."""
+    root = load_tree(path, home=session.home, registry=session.registry)
+    context = Context(origin="runtime", tag=tag)
+    result = _run(session, root, context, trace)
+    return result, context

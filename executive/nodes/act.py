@@ -1,0 +1,96 @@
+"""Acting and reading the result: :class:`Act` and :class:`Verify`."""
+from __future__ import annotations
+
+from typing import Any, Generator
+
+import numpy as np
+
+from executive.nodes.base import GeneratorNode, ExecutiveNode, Status
+from learning.errors import HomeskillsError
+from skills.api import Outcome
+from skills.params import REQUIRED, Param
+
+__all__ = ["Act", "Verify"]
+
+
+class Act(GeneratorNode):
+    """Run a skill at the selected point, one control tick per tree tick.
+
+    Calls ``skill.execute(robot, point, safe_zone=<the device's safe zone>)`` and stays RUNNING
+    until the skill returns its Outcome (then SUCCESS: the outcome is in the context, Verify
+    judges it). Terminating the node closes the skill, which stops the arm. An exception that is
+    not a HomeskillsError is a broken plugin: FAILURE naming the plugin.
+    """
+
+    kind = "act"
+    summary = "Execute the skill at the selected point; RUNNING until it returns an Outcome."
+    progress = "acting"
+    parameters = (
+        Param("device", str, REQUIRED, "device name"),
+        Param("skill", str, REQUIRED, "skill to run"),
+        Param("params", dict, {}, "parameters given to the skill (its declared parameters)"),
+    )
+
+    def start(self) -> Generator:
+        device, skill_name = self.config["device"], self.config["skill"]
+        state = self.context.state(device, skill_name)
+        if state.point is None:
+            raise HomeskillsError(f"no point selected for '{skill_name}' on '{device}'")
+        self._skill = self.handles["registry"].create(skill_name, **self.config["params"])
+        state.outcome = None
+        home = self.handles["home"]
+        spec = home.devices.get(device) if home is not None else None
+        zone = getattr(spec, "safe_zone", None)
+        return self._skill.execute(self.robot, state.point, safe_zone=zone)
+
+    def step(self) -> Status:
+        try:
+            return super().step()
+        except HomeskillsError:
+            raise
+        except Exception as exc:        # a plugin bug must not take the executive down
+            self._gen = None
+            registry = self.handles["registry"]
+            try:
+                source = f" from {registry.source(self.config['skill']).entry_point}"
+            except Exception:
+                source = ""
+            return self.fault(f"skill plugin '{self.config['skill']}'{source} raised "
+                              f"{type(exc).__name__}: {exc}")
+
+    def finish(self, outcome: Any) -> Status:
+        device, skill_name = self.config["device"], self.config["skill"]
+        if not isinstance(outcome, Outcome):
+            return self.fault(f"skill plugin '{skill_name}' returned {type(outcome).__name__}, "
+                              f"expected an Outcome")
+        state = self.context.state(device, skill_name)
+        state.outcome = outcome
+        state.tries += 1
+        if outcome.success:
+            self.context.last_success[device] = skill_name
+            complement = self.handles["registry"].get(skill_name).complement
+            handed = None if outcome.next_point is None else np.asarray(outcome.next_point, float)
+            self.context.state(device, complement).handoff = handed
+        verdict = "succeeded" if outcome.success else ("refused" if outcome.refused else "failed")
+        return self.succeed(f"{skill_name} {verdict} after {self._ticks} ticks"
+                            f"{': ' + outcome.reason if outcome.reason else ''}")
+
+
+class Verify(ExecutiveNode):
+    """SUCCESS when the last Outcome of the skill says so, FAILURE (with its reason) if not."""
+
+    kind = "verify"
+    summary = "SUCCESS if the skill's last outcome succeeded, else FAILURE with the reason."
+    parameters = (
+        Param("device", str, REQUIRED, "device name"),
+        Param("skill", str, REQUIRED, "skill whose outcome is read"),
+    )
+
+    def step(self) -> Status:
+        state = self.context.state(self.config["device"], self.config["skill"])
+        outcome = state.outcome
+        if outcome is None:
+            return self.fail("no outcome to verify: the skill has not run")
+        if outcome.success:
+            return self.succeed(f"success: {outcome.reason or 'verified'}")
+        return self.fail(f"failure: {outcome.reason or 'not verified'}")

@@ -1,0 +1,87 @@
+"""Choosing where to act: :class:`SelectPoint`."""
+from __future__ import annotations
+
+import numpy as np
+
+from executive.nodes.base import ExecutiveNode, Status
+from skills.params import REQUIRED, Param
+
+__all__ = ["SelectPoint", "LEARNING_STRATEGIES", "STRATEGIES"]
+
+LEARNING_STRATEGIES = ("active", "closest", "random")
+STRATEGIES = LEARNING_STRATEGIES + ("mode",)
+
+
+class SelectPoint(ExecutiveNode):
+    """Pick the next candidate of the current capture that has not been tried yet.
+
+    ``active`` (Schohn & Cohn: closest to the boundary, only if closer than every support vector;
+    FAILURE "converged" otherwise), ``closest`` (closest to the boundary, no stop rule),
+    ``random``, or ``mode`` (execution: the KDE mode of the positively classified points).
+    Before the skill has one success and one failure there is no classifier: the learning
+    strategies then pick at random, ``mode`` picks the candidate nearest the reference.
+    A run-wide strategy in the context (the evaluation's baselines) replaces the three learning
+    strategies, never ``mode``.
+    """
+
+    kind = "select_point"
+    summary = "Choose the candidate to act at next (into the context)."
+    parameters = (
+        Param("device", str, REQUIRED, "device name"),
+        Param("skill", str, REQUIRED, "skill whose classifier ranks the candidates"),
+        Param("strategy", str, "active", "how to choose", choices=STRATEGIES),
+        Param("when_converged", str, "fail", "what 'active' does when the learner has converged:"
+              " fail, or take the candidate closest to the boundary", choices=("fail", "closest")),
+    )
+
+    def step(self) -> Status:
+        device, skill = self.config["device"], self.config["skill"]
+        state = self.context.state(device, skill)
+        capture = state.capture
+        if capture is None:
+            return self.fault(f"no capture of '{device}' for '{skill}' — perceive first")
+        untried = np.array([i for i in range(len(capture.indices)) if i not in state.tried],
+                           dtype=int)
+        if untried.size == 0:
+            return self.fail(f"all {len(capture.indices)} candidates of this view were tried")
+        strategy = self.config["strategy"]
+        if strategy in LEARNING_STRATEGIES and self.context.strategy:
+            strategy = self.context.strategy
+        model = self.store.model(device, skill)
+        if model is None or capture.features is None:
+            choice, reason = self._without_model(strategy, capture, untried)
+        elif strategy == "mode":
+            choice, reason = self._mode(model, capture, untried)
+        else:
+            choice, reason = self._learning(strategy, model, capture, untried, state)
+            if choice is None:
+                return self.fail(reason)
+        state.selected = int(choice)
+        state.point = np.asarray(capture.points[choice], float)
+        return self.succeed(f"candidate {choice} at {np.round(state.point, 3).tolist()}: {reason}")
+
+    def _without_model(self, strategy, capture, untried):
+        if strategy == "mode":
+            d = np.linalg.norm(capture.points[untried] - capture.reference, axis=1)
+            return untried[int(np.argmin(d))], "no classifier yet: nearest to the reference"
+        rng = self.handles["rng"]
+        return untried[int(rng.integers(untried.size))], "no classifier yet: random candidate"
+
+    def _mode(self, model, capture, untried):
+        from learning import choose_point
+        decision = np.asarray(model.decision_function(capture.features[untried]))
+        i, reason = choose_point(capture.points[untried], decision)
+        return untried[int(i)], reason
+
+    def _learning(self, strategy, model, capture, untried, state):
+        from learning import select
+        rng = self.handles["rng"]
+        pick = select(strategy, model, capture.features[untried], rng)
+        if pick.index is None:
+            state.converged = bool(pick.converged)
+            if self.config["when_converged"] == "closest":
+                pick2 = select("closest", model, capture.features[untried], rng)
+                if pick2.index is not None:
+                    return untried[int(pick2.index)], f"converged; closest to the boundary"
+            return None, f"converged: {pick.reason}" if pick.converged else pick.reason
+        return untried[int(pick.index)], pick.reason

@@ -1,0 +1,32 @@
+"""Run-wide settings of the executive (the method's numbers), shared by every node."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+__all__ = ["Settings"]
+
+
+def _default_features() -> Any:
+    from perception.features import PatchFeatures
+    return PatchFeatures()
+
+
+@dataclass
+class Settings:
+    """The paper's defaults; tests and quick runs shrink the counts.
+
+    ``candidates_practice`` / ``candidates_runtime``: candidates sampled per capture (the authors'
+    code: 3,000 / 1,500); ``pca_components``: PCA dimensions (50); ``tour_sigma``: σ of the
+    spherical prior around the pointer hint during the tour (4 cm); ``labels_per_visit``: at most
+    this many labels per practice visit (6); ``max_reference_offset``: a capture whose nearest
+    cloud point is further than this from the reference does not show the device.
+    """
+
+    candidates_practice: int = 3000
+    candidates_runtime: int = 1500
+    pca_components: int = 50
+    tour_sigma: float = 0.04
+    labels_per_visit: int = 6
+    max_reference_offset: float = 0.15
+    features: Any = field(default_factory=_default_features)

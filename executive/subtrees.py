@@ -1,0 +1,238 @@
+"""The paper's algorithm as composed subtrees, each usable as one named node in YAML.
+
+Every builder takes the validated parameters and a :class:`BuildEnv` (the home and the skill
+registry, to resolve a device's skill pair) and returns a plain py_trees subtree built from the
+leaf nodes, so ``show`` draws the whole algorithm and a trace names every step.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Callable, Sequence
+
+import py_trees
+from py_trees.composites import Selector, Sequence as Seq
+from py_trees.decorators import Inverter, Repeat, Retry
+
+from executive.nodes import (Act, AllPosesConverged, Applicable, ChoosePracticePose, Converged,
+                             Labelled, MarkPoseConverged, NavToDevice, NavToPose, Perceive,
+                             Practising, Record, RegisterDevice, SelectPoint, Verify)
+from executive.nodes.select import STRATEGIES
+from learning.errors import ConfigError
+from skills.params import REQUIRED, Param, did_you_mean
+
+__all__ = ["BuildEnv", "Subtree", "SUBTREES", "attempt", "retry_after_failure",
+           "complementary_swap", "label_loop", "practice_visit", "training", "tour", "operate"]
+
+
+@dataclass
+class BuildEnv:
+    """What builders may consult: the home (devices, tour) and the skill registry."""
+
+    home: Any = None
+    registry: Any = None
+
+    def pair(self, device: str) -> tuple[str, str]:
+        """The (B, B*) skill pair the home's tour names for ``device``."""
+        stops = {stop.device: stop for stop in (self.home.tour if self.home else [])}
+        if device not in stops:
+            raise ConfigError(f"device '{device}' is not on the home tour"
+                              f"{did_you_mean(device, stops)}")
+        return tuple(stops[device].skills)
+
+    def complement(self, device: str, skill: str) -> str:
+        if self.registry is not None and skill in self.registry:
+            return self.registry.get(skill).complement
+        first, second = self.pair(device)
+        return second if skill == first else first
+
+
+def _ok(name: str) -> py_trees.behaviour.Behaviour:
+    return py_trees.behaviours.Success(name=name)
+
+
+def attempt(device: str, skill: str, strategy: str, origin: str = "",
+            when_converged: str = "fail") -> Seq:
+    """select → act → record → verify: one labelled execution."""
+    return Seq(f"attempt {skill}", memory=True, children=[
+        SelectPoint(device=device, skill=skill, strategy=strategy, when_converged=when_converged),
+        Act(device=device, skill=skill),
+        Record(device=device, skill=skill, origin=origin),
+        Verify(device=device, skill=skill)])
+
+
+def retry_after_failure(device: str, skill: str, tries: int, strategy: str = "mode",
+                        origin: str = "", when_converged: str = "closest") -> Retry:
+    """Act; on failure the negative is recorded and the classifier refit, and the next point is
+    chosen from the same capture — up to ``tries`` executions. SUCCESS on the first success."""
+    return Retry(f"retry {skill} (≤{tries} tries)",
+                 attempt(device, skill, strategy, origin, when_converged), num_failures=tries)
+
+
+def complementary_swap(env: BuildEnv, device: str, skill: str, tries: int = 10,
+                       origin: str = "", purpose: str = "practice") -> Seq:
+    """After ``skill`` succeeded: practise its complement around the handed-over next_point
+    (a fresh capture, active learning) until its first success, at most ``tries`` executions."""
+    comp = env.complement(device, skill)
+    return Seq(f"swap to {comp}", memory=True, children=[
+        Perceive(device=device, skill=comp, reference="handoff", purpose=purpose),
+        retry_after_failure(device, comp, tries, strategy="active", origin=origin)])
+
+
+def _label_once(env: BuildEnv, device: str, skill: str, strategy: str, origin: str,
+                swap_tries: int, purpose: str) -> Seq:
+    return Seq(f"label {skill}", memory=True, children=[
+        SelectPoint(device=device, skill=skill, strategy=strategy),
+        Act(device=device, skill=skill),
+        Record(device=device, skill=skill, origin=origin),
+        Selector("swap on success", memory=True, children=[
+            Inverter("failed?", Verify(device=device, skill=skill)),
+            complementary_swap(env, device, skill, swap_tries, origin, purpose)])])
+
+
+def label_loop(env: BuildEnv, device: str, skill: str, labels: int = 6,
+               swap_tries: int = 10) -> Selector:
+    """Label at most ``labels`` candidates of this view (pick → act → record → swap on success);
+    stopping early because the learner converged is a success too."""
+    return Selector(f"label ≤{labels} or converge", memory=True, children=[
+        Repeat(f"≤{labels} labels", _label_once(env, device, skill, "active", "practice",
+                                                 swap_tries, "practice"), num_success=labels),
+        Converged(device=device, skill=skill)])
+
+
+def _practise_skill(env: BuildEnv, device: str, skill: str, labels: int, swap_tries: int) -> Seq:
+    comp = env.complement(device, skill)
+    return Seq(f"practise {skill}", memory=True, children=[
+        Practising(device=device, skill=skill),
+        Selector(f"device ready for {skill}", memory=True, children=[
+            Applicable(device=device, skill=skill),
+            Seq(f"reset with {comp}", memory=True, children=[
+                Perceive(device=device, skill=comp, purpose="runtime"),
+                retry_after_failure(device, comp, 5, "mode", "practice")])]),
+        Perceive(device=device, skill=skill, purpose="practice"),
+        Selector("converged on arrival?", memory=True, children=[
+            Seq("pose done", memory=True, children=[
+                Converged(device=device, skill=skill),
+                MarkPoseConverged(device=device, skill=skill)]),
+            label_loop(env, device, skill, labels, swap_tries)])])
+
+
+def _visit_body(env: BuildEnv, device: str, labels: int, swap_tries: int) -> list:
+    first, second = env.pair(device)
+    return [NavToPose(device=device),
+            NavToDevice(device=device),
+            Selector("skill of this visit", memory=True, children=[
+                _practise_skill(env, device, first, labels, swap_tries),
+                _practise_skill(env, device, second, labels, swap_tries)])]
+
+
+def practice_visit(env: BuildEnv, device: str, labels: int = 6, swap_tries: int = 10) -> Seq:
+    """Choose a not-converged practice pose, drive there and back to the device, perceive; if
+    the learner has converged on arrival, mark the pose; else label up to ``labels``."""
+    return Seq(f"practice visit {device}", memory=True, children=[
+        ChoosePracticePose(device=device), *_visit_body(env, device, labels, swap_tries)])
+
+
+def training(env: BuildEnv, device: str, max_visits: int = 100, labels: int = 6,
+             swap_tries: int = 10) -> Seq:
+    """Practice visits, round-robin over the poses not yet converged, until all are (SUCCESS)
+    or ``max_visits`` visits were made (FAILURE: run it again to continue). A visit that ends
+    in an ordinary failure does not end training; a fault stops the whole run."""
+    round_ = Seq(f"visit round {device}", memory=True, children=[
+        ChoosePracticePose(device=device),
+        Selector("visit", memory=True, children=[
+            Seq(f"practice visit {device}", memory=True,
+                children=_visit_body(env, device, labels, swap_tries)),
+            _ok("visit ended early")])])
+    return Seq(f"training {device}", memory=True, children=[
+        Selector(f"≤{max_visits} visits", memory=True, children=[
+            Repeat(f"visits {device}", round_, num_success=max_visits),
+            _ok("stopped visiting")]),
+        AllPosesConverged(device=device)])
+
+
+def tour(env: BuildEnv, device: str, max_attempts: int = 30, sigma: float = 0.04) -> Seq:
+    """Initialization: store the device, drive to its parking pose, capture, fit the PCA basis
+    there, sample around the pointer hint (σ = ``sigma``) and run the pair at random candidates
+    until both skills have a success and a failure (FAILURE after ``max_attempts``)."""
+    first, second = env.pair(device)
+    one = Seq(f"tour attempt {first}", memory=True, children=[
+        SelectPoint(device=device, skill=first, strategy="random"),
+        Act(device=device, skill=first),
+        Record(device=device, skill=first, origin="tour"),
+        Selector("swap on success", memory=True, children=[
+            Inverter("failed?", Verify(device=device, skill=first)),
+            Seq(f"swap to {second}", memory=True, children=[
+                Perceive(device=device, skill=second, reference="handoff", sigma=sigma,
+                         purpose="tour"),
+                Retry(f"retry {second} (≤{max_attempts} tries)",
+                      attempt(device, second, "random", "tour"), num_failures=max_attempts)])]),
+        Labelled(device=device, skill=first),
+        Labelled(device=device, skill=second)])
+    return Seq(f"tour {device}", memory=True, children=[
+        RegisterDevice(device=device),
+        NavToDevice(device=device),
+        Perceive(device=device, skill=first, sigma=sigma, fit_basis=True, purpose="tour"),
+        Retry(f"until both labels (≤{max_attempts})", one, num_failures=max_attempts)])
+
+
+def operate(env: BuildEnv, device: str, skill: str, tries: int = 3,
+            strategy: str = "mode") -> Seq:
+    """Execution with retry: drive to the device, capture, act at the best point; on failure
+    record the negative, refit and reselect from the same capture, up to ``tries``."""
+    return Seq(f"operate {device}: {skill}", memory=True, children=[
+        NavToDevice(device=device),
+        Perceive(device=device, skill=skill, purpose="runtime"),
+        retry_after_failure(device, skill, tries, strategy, origin="")])
+
+
+@dataclass(frozen=True)
+class Subtree:
+    """A named, parametrised subtree usable as one node in a YAML tree."""
+
+    kind: str
+    summary: str
+    parameters: Sequence[Param]
+    build: Callable[..., py_trees.behaviour.Behaviour]
+    needs_skill: bool = False
+
+
+_DEVICE = Param("device", str, REQUIRED, "device name, as in the home file")
+_SKILL = Param("skill", str, REQUIRED, "skill to run (must be usable on the device)")
+
+SUBTREES: dict[str, Subtree] = {s.kind: s for s in (
+    Subtree("operate", "Drive to the device, perceive, act at the best point; retry after "
+            "failure from the same capture, learning from every outcome.",
+            (_DEVICE, _SKILL, Param("tries", int, 3, "executions at most", low=1, high=50),
+             Param("strategy", str, "mode", "point choice", choices=STRATEGIES)),
+            lambda env, **c: operate(env, **c), needs_skill=True),
+    Subtree("retry_after_failure", "Act on the current capture; on failure record, refit, "
+            "reselect from the same capture, up to N tries.",
+            (_DEVICE, _SKILL, Param("tries", int, 3, "executions at most", low=1, high=50),
+             Param("strategy", str, "mode", "point choice", choices=STRATEGIES)),
+            lambda env, **c: retry_after_failure(**c), needs_skill=True),
+    Subtree("complementary_swap", "After the skill succeeded, practise its complement around the "
+            "handed-over point until its first success.",
+            (_DEVICE, _SKILL, Param("tries", int, 10, "complement executions at most", low=1,
+                                    high=100)),
+            lambda env, **c: complementary_swap(env, **c), needs_skill=True),
+    Subtree("practice_visit", "One practice visit: a not-converged practice pose, back to the "
+            "device, perceive, label ≤ N or mark the pose converged.",
+            (_DEVICE, Param("labels", int, 6, "labels per visit at most", low=1, high=100),
+             Param("swap_tries", int, 10, "complement executions at most after a success",
+                   low=1, high=100)),
+            lambda env, **c: practice_visit(env, **c)),
+    Subtree("training", "Practice visits round-robin over the not-converged poses until all "
+            "have converged (or max_visits).",
+            (_DEVICE, Param("max_visits", int, 100, "safety cap on visits", low=1, high=100000),
+             Param("labels", int, 6, "labels per visit at most", low=1, high=100),
+             Param("swap_tries", int, 10, "complement executions at most after a success",
+                   low=1, high=100)),
+            lambda env, **c: training(env, **c)),
+    Subtree("tour", "Home-tour initialization of one device: store it, fit the PCA basis, run "
+            "the pair until each skill has a success and a failure.",
+            (_DEVICE, Param("max_attempts", int, 30, "attempts before giving up", low=1,
+                            high=1000),
+             Param("sigma", float, 0.04, "σ (m) of the spherical prior around the hint",
+                   low=0.001, high=0.5)),
+            lambda env, **c: tour(env, **c)),
+)}

@@ -1,0 +1,7 @@
+description: Close both drawers of aware_home (included by evening_routine.yaml).
+tree:
+  sequence:
+    memory: true
+    children:
+      - operate: {device: white_ikea_drawer, skill: drawer.close, tries: 3}
+      - operate: {device: dark_brown_drawer, skill: drawer.close, tries: 3}

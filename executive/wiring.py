@@ -1,0 +1,104 @@
+"""Where the executive meets the simulator: the ONE module that imports ``worlds``.
+
+It opens the home, the simulated world, the skill registry and the store, and hands them out as
+one :class:`Session`. A real robot would replace :func:`open_session` and nothing else.
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from executive.settings import Settings
+
+__all__ = ["Session", "open_session", "default_store_path", "load_home", "STORE_ENV"]
+
+STORE_ENV = "HOMESKILLS_STORE"
+
+
+def default_store_path() -> Path:
+    """``$HOMESKILLS_STORE``, else ``store.sqlite`` in the per-user data directory."""
+    if os.environ.get(STORE_ENV):
+        return Path(os.environ[STORE_ENV])
+    import platformdirs
+    return Path(platformdirs.user_data_dir("homeskills")) / "store.sqlite"
+
+
+def _import_pybullet_quietly() -> None:
+    """pybullet prints a build banner on stderr when imported; the CLIs promise one clear line
+    on stderr for an error, so import it once with stderr silenced."""
+    import sys
+    if "pybullet" in sys.modules:
+        return
+    sys.stderr.flush()
+    saved = os.dup(2)
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 2)
+            try:
+                import pybullet  # noqa: F401
+            except ImportError:
+                pass
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+
+
+def load_home(name_or_path: str) -> Any:
+    """A home by name (``aware_home``) or path; ConfigError when it is not valid."""
+    _import_pybullet_quietly()
+    import worlds
+    return worlds.load_home(name_or_path)
+
+
+@dataclass
+class Session:
+    """Everything a tree needs to run: robot, store, registry, home, rng, settings."""
+
+    home: Any
+    store: Any
+    registry: Any
+    rng: np.random.Generator
+    settings: Settings = field(default_factory=Settings)
+    world: Any = None
+    robot: Any = None
+
+    def handles(self) -> dict[str, Any]:
+        return dict(robot=self.robot, store=self.store, registry=self.registry, home=self.home,
+                    rng=self.rng, settings=self.settings)
+
+    def close(self) -> None:
+        if self.world is not None:
+            self.world.close()
+            self.world = None
+        if self.store is not None:
+            self.store.close()
+            self.store = None
+
+
+def open_session(world: str | Any = "aware_home", store: str | Path | Any | None = None, *,
+                 seed: int = 0, image_size: tuple[int, int] = (640, 480),
+                 settings: Settings | None = None, simulate: bool = True) -> Session:
+    """Open home, registry and store; with ``simulate`` also build the pybullet world.
+
+    ``world`` is a home name/path or an already loaded home; ``store`` a path, an open
+    DeviceStore, or None for :func:`default_store_path`.
+    """
+    from learning.store import DeviceStore
+    from skills.registry import SkillRegistry
+    home = load_home(world) if isinstance(world, (str, Path)) else world
+    if store is None or isinstance(store, (str, Path)):
+        path = Path(store) if store is not None else default_store_path()
+        path.parent.mkdir(parents=True, exist_ok=True)
+        store = DeviceStore.open(path)
+    session = Session(home=home, store=store, registry=SkillRegistry.discover(),
+                      rng=np.random.default_rng(seed), settings=settings or Settings())
+    if simulate:
+        _import_pybullet_quietly()
+        import worlds
+        session.world = worlds.SimWorld(home, seed=seed, image_size=image_size)
+        session.robot = session.world.robot
+    return session

@@ -1,0 +1,92 @@
+"""Where to act at execution time: the density mode of the candidates predicted to succeed."""
+from __future__ import annotations
+
+import numpy as np
+from scipy.stats import gaussian_kde
+
+from learning.svm import single_blas_thread
+
+__all__ = ["choose_point", "MIN_POSITIVES"]
+
+MIN_POSITIVES = 4       # a 3-D density estimate needs more points than dimensions
+
+
+def choose_point(points: np.ndarray, decision: np.ndarray, bandwidth=None,
+                 weights: np.ndarray | str | None = None) -> tuple[int, str]:
+    """Index of the candidate to act at, and a human-readable reason.
+
+    Among candidates with ``decision`` > 0, a Gaussian kernel density estimate
+    (``scipy.stats.gaussian_kde``, ``bandwidth`` passed as its ``bw_method``) over their 3D
+    ``points`` is evaluated at each of them; the densest one is the mode and is returned (it is
+    the positive candidate nearest the mode). Positives that span fewer than 3 dimensions (all on
+    a plane or a line, as on a flat wall) are handled by estimating the density in the subspace
+    they span. With no positive, or too few to estimate a density (no more than the dimensions
+    they span, or fewer than MIN_POSITIVES), the candidate with the largest decision value is
+    returned and the reason says so.
+
+    ``weights`` weights the positives in the density estimate: None (the paper) counts each
+    equally, so the mode follows the candidate sampling density (pulled towards the search
+    prior's centre, often onto the edge of the success region); ``"decision"`` weights each by
+    its decision value, which moves the mode into the region's interior; an (M,) array gives
+    explicit weights.
+    """
+    with single_blas_thread():
+        return _choose_point(points, decision, bandwidth, weights)
+
+
+def _choose_point(points: np.ndarray, decision: np.ndarray, bandwidth, weights
+                  ) -> tuple[int, str]:
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    decision = np.asarray(decision, dtype=np.float64).reshape(-1)
+    if len(points) == 0 or len(points) != len(decision):
+        raise ValueError(f"choose_point needs as many points as decision values (> 0); got "
+                         f"{len(points)} and {len(decision)}")
+    positive = np.flatnonzero(decision > 0)
+    best = int(np.argmax(decision))
+    if positive.size == 0:
+        return best, (f"no candidate predicted to succeed: taking the largest decision value "
+                      f"{decision[best]:.3f}")
+    coords = _spanned_coordinates(points[positive])
+    dims = coords.shape[1]
+    if dims == 0:
+        return int(positive[np.argmax(decision[positive])]), (
+            f"{positive.size} positive candidates at one point: taking it")
+    if positive.size <= max(dims, MIN_POSITIVES - 1):
+        return best, (f"only {positive.size} positive candidates (too few for a density "
+                      f"estimate): taking the largest decision value {decision[best]:.3f}")
+    try:
+        w = _positive_weights(weights, decision, positive)
+        kde = gaussian_kde(coords.T, bw_method=bandwidth, weights=w)
+        density = kde(coords.T)
+    except np.linalg.LinAlgError:
+        return best, (f"density estimate over {positive.size} positive candidates failed "
+                      f"(singular): taking the largest decision value {decision[best]:.3f}")
+    mode = int(positive[np.argmax(density)])
+    weighting = "" if weights is None else (
+        ", weighted by decision" if isinstance(weights, str) else ", weighted")
+    return mode, f"density mode of {positive.size} positive candidates ({dims}-D KDE{weighting})"
+
+
+def _positive_weights(weights, decision: np.ndarray, positive: np.ndarray) -> np.ndarray | None:
+    if weights is None:
+        return None
+    if isinstance(weights, str):
+        if weights != "decision":
+            raise ValueError(f"weights must be None, 'decision' or an array; got {weights!r}")
+        return decision[positive]
+    w = np.asarray(weights, dtype=np.float64).reshape(-1)
+    if w.shape != decision.shape or np.any(w[positive] < 0) or not w[positive].sum() > 0:
+        raise ValueError("weights must be one non-negative value per candidate, not all zero "
+                         "on the positives")
+    return w[positive]
+
+
+def _spanned_coordinates(p: np.ndarray, rel_tol: float = 1e-6) -> np.ndarray:
+    """Coordinates of ``p`` in the affine subspace it spans (drops flat directions)."""
+    centred = p - p.mean(axis=0)
+    if len(p) < 2:
+        return centred[:, :0]
+    _, s, vt = np.linalg.svd(centred, full_matrices=False)
+    scale = max(float(s[0]), 1e-300)
+    keep = s > max(rel_tol * scale, 1e-9)
+    return centred @ vt[keep].T

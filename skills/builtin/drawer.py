@@ -1,0 +1,175 @@
+"""Open a drawer by its handle and push it closed: ``drawer.open`` / ``drawer.close``.
+
+``drawer.open`` (the paper's pull): open the gripper, reach until contact, back off a little,
+close the gripper, pull. It fails when the grasp fails (the gripper closes fully: nothing held)
+or when the gripper does not travel ``min_travel`` while still holding. ``drawer.close`` pushes
+with the closed gripper and fails unless the tool stays in contact over ``min_travel``.
+Both hand on the tool tip where the motion ended as ``next_point``.
+"""
+from __future__ import annotations
+
+from typing import Generator
+
+import numpy as np
+
+from skills.api import Outcome, Sensed, Skill, SkillRun, sense
+from skills.builtin._motion import FORWARD, OutOfTicks, TickBudget, go_to_start, watch
+from skills.params import Param
+from skills.robot import MotionResult, Robot
+
+__all__ = ["DrawerOpen", "DrawerClose"]
+
+_COMMON = (
+    Param("approach", float, 0.10, "distance in front of the point where the reach starts (m)",
+          0.03, 0.3),
+    Param("overshoot", float, 0.04, "how far past the point the reach looks for contact (m)",
+          0.0, 0.15),
+    Param("speed", float, 0.05, "speed of the reach (m/s)", 0.01, 0.3),
+    Param("pull_speed", float, 0.12, "speed of the pull or push (m/s)", 0.02, 0.3),
+    Param("transit_speed", float, 0.3, "speed of moves through free space (m/s)", 0.05, 0.6),
+    Param("standoff_x", float, 0.30, "moves to the start pose come in at no more than this "
+          "distance in front of the base, clear of open drawers (m)", 0.0, 1.0),
+    Param("min_travel", float, 0.10, "travel while holding / in contact that counts as "
+          "success (m)", 0.01, 0.3),
+)
+
+
+class _Drawer(Skill):
+    """What both drawer skills share: a guarded reach that ends in contact."""
+
+    def _reach(self, robot: Robot, budget: TickBudget,
+               point: np.ndarray) -> Generator[None, None, MotionResult]:
+        cfg = self.config
+        start = point - cfg["approach"] * FORWARD
+        moved = yield from go_to_start(robot, budget, start, speed=cfg["transit_speed"],
+                                       standoff_x=cfg["standoff_x"])
+        if moved.contact:
+            # The surface is nearer than expected (an open drawer) and was met at transit speed:
+            # back off and meet it again gently, as the reach would have.
+            here = robot.tool_position()
+            yield from budget.run(robot.move_tool(here - cfg["approach"] / 2 * FORWARD,
+                                                  speed=cfg["transit_speed"]))
+        elif not moved.reached:
+            return moved
+        return (yield from budget.run(robot.move_tool(
+            point + cfg["overshoot"] * FORWARD, speed=cfg["speed"], stop_on_contact=True)))
+
+
+class DrawerOpen(_Drawer):
+    """Grasp a drawer's handle and pull it open."""
+
+    name = "drawer.open"
+    complement = "drawer.close"
+    description = "grasp a drawer handle and pull; verified by the gripper travelling while holding"
+    search_sigma = (0.02, 0.06, 0.03)
+    parameters = _COMMON + (
+        Param("back_off", float, 0.01, "how far the gripper backs off the contact before "
+              "closing (m)", 0.0, 0.04),
+        Param("pull_distance", float, 0.22, "how far the gripper pulls (m)", 0.05, 0.3),
+        Param("held_opening", float, 0.004, "a closed gripper wider than this holds something "
+              "(m)", 0.0005, 0.03),
+    )
+    max_ticks = 900
+
+    def run(self, robot: Robot, point: np.ndarray) -> SkillRun:
+        cfg, budget = self.config, TickBudget(self.max_ticks)
+        point = np.asarray(point, float)
+        try:
+            yield from budget.run(robot.set_gripper(False))
+            reach = yield from self._reach(robot, budget, point)
+            if not reach.contact:
+                return Outcome(False, robot.tool_position(), f"no contact: {reach.reason}")
+            here = robot.tool_position()
+            yield from budget.run(robot.move_tool(here - cfg["back_off"] * FORWARD,
+                                                  speed=cfg["speed"]))
+            yield from budget.run(robot.set_gripper(True))
+            before = sense(robot)
+            if before.gripper_opening <= cfg["held_opening"]:
+                return Outcome(False, robot.tool_position(),
+                               "grasp failed: the gripper closed on nothing")
+            held = {"travel": 0.0}
+
+            def lost_grip(tick: int) -> str | None:
+                if robot.gripper_opening() <= cfg["held_opening"]:
+                    return "lost the handle"
+                held["travel"] = float(before.tool_position[0] - robot.tool_position()[0])
+                return None
+
+            target = before.tool_position - cfg["pull_distance"] * FORWARD
+            yield from watch(robot.move_tool(target, speed=cfg["pull_speed"]), budget,
+                             lost_grip)
+            after = sense(robot, held_travel=held["travel"])
+            next_point = after.tool_position
+            yield from budget.run(robot.set_gripper(False))
+            clear = robot.tool_position() - 0.05 * FORWARD
+            if robot.reachable(clear):
+                yield from budget.run(robot.move_tool(clear, speed=cfg["transit_speed"]))
+        except OutOfTicks as exc:
+            return Outcome(False, robot.tool_position(), f"gave up: {exc}")
+        ok = self.verify(before, after)
+        return Outcome(ok, next_point, f"pulled {after.values['held_travel'] * 100:.1f} cm "
+                                       f"while holding")
+
+    def verify(self, before: Sensed, after: Sensed) -> bool:
+        """Held something at the start and travelled ``min_travel`` while still holding it."""
+        threshold = self.config["held_opening"]
+        return bool(before.gripper_opening > threshold
+                    and after.values.get("held_travel", 0.0) >= self.config["min_travel"])
+
+
+class DrawerClose(_Drawer):
+    """Push a drawer closed with the closed gripper."""
+
+    name = "drawer.close"
+    complement = "drawer.open"
+    description = "push a drawer front; verified by the tool staying in contact while it travels"
+    search_sigma = (0.02, 0.08, 0.05)
+    parameters = _COMMON + (
+        Param("push_distance", float, 0.32, "how far past the contact the gripper pushes (m)",
+              0.05, 0.4),
+        Param("contact_gap", float, 0.1, "contact may drop out this long and still count as "
+              "staying in contact (s)", 0.0, 1.0),
+    )
+    max_ticks = 900
+
+    def run(self, robot: Robot, point: np.ndarray) -> SkillRun:
+        cfg, budget = self.config, TickBudget(self.max_ticks)
+        point = np.asarray(point, float)
+        try:
+            yield from budget.run(robot.set_gripper(True))
+            reach = yield from self._reach(robot, budget, point)
+            if not reach.contact:
+                return Outcome(False, robot.tool_position(), f"no contact: {reach.reason}")
+            before = sense(robot)
+            track = {"travel": 0.0, "last_touch": robot.time(), "x": before.tool_position[0],
+                     "still": 0}
+
+            def pushing(tick: int) -> str | None:
+                x = robot.tool_position()[0]
+                if robot.fingertip_contact():
+                    track["last_touch"] = robot.time()
+                elif robot.time() - track["last_touch"] > cfg["contact_gap"]:
+                    return "lost contact"
+                track["still"] = track["still"] + 1 if x - track["x"] < 0.0005 else 0
+                track["travel"] += max(0.0, x - track["x"])
+                track["x"] = x
+                return "blocked" if track["still"] >= 6 else None
+
+            target = before.tool_position + cfg["push_distance"] * FORWARD
+            if not robot.reachable(target):
+                target = before.tool_position + 0.5 * cfg["push_distance"] * FORWARD
+            yield from watch(robot.move_tool(target, speed=cfg["pull_speed"]), budget, pushing)
+            after = sense(robot, contact_travel=track["travel"])
+            next_point = after.tool_position
+            back = robot.tool_position() - 0.05 * FORWARD
+            yield from budget.run(robot.move_tool(back, speed=cfg["transit_speed"]))
+        except OutOfTicks as exc:
+            return Outcome(False, robot.tool_position(), f"gave up: {exc}")
+        ok = self.verify(before, after)
+        return Outcome(ok, next_point, f"pushed {after.values['contact_travel'] * 100:.1f} cm "
+                                       f"in contact")
+
+    def verify(self, before: Sensed, after: Sensed) -> bool:
+        """The tool stayed in contact while it travelled at least ``min_travel``."""
+        return bool(before.contact
+                    and after.values.get("contact_travel", 0.0) >= self.config["min_travel"])

@@ -1,0 +1,53 @@
+"""End to end in the simulated hrl_lab with small images: tour, practice, run, run again."""
+import json
+import subprocess
+import sys
+
+import pytest
+
+from learning import DeviceStore
+
+
+def cli(verb, *args, store, tmp_path):
+    env = {"HOMESKILLS_STORE": str(store), "PATH": "/usr/bin:/bin"}
+    return subprocess.run([sys.executable, "-m", f"executive.{verb}", "--world", "hrl_lab",
+                           "--image-size", "160x120", "--candidates", "120", *args],
+                          capture_output=True, text=True, timeout=300, env=env, cwd=tmp_path)
+
+
+def test_tour_practice_and_two_runs_learn_into_the_store(tmp_path):
+    """Tour → 2 practice visits → run → run: every outcome is in the store, runs add to it."""
+    store = tmp_path / "store.sqlite"
+    tour = cli("tour", store=store, tmp_path=tmp_path)
+    assert tour.returncode == 0, tour.stderr
+    assert "stored rocker_switch" in tour.stdout
+    train = cli("train", "--max-visits", "2", store=store, tmp_path=tmp_path)
+    assert train.returncode in (0, 1), train.stderr          # 1: not converged yet (resumable)
+    assert "rocker_switch" in train.stdout and "poses" in train.stdout
+    tree = tmp_path / "op.yaml"
+    tree.write_text("tree:\n  operate: {device: rocker_switch, skill: rocker.on, tries: 3}\n")
+    with DeviceStore.open(store) as s:
+        before = len(s.examples("rocker_switch", "rocker.on"))
+    first = cli("run", str(tree), "--trace", str(tmp_path / "t.jsonl"), store=store,
+                tmp_path=tmp_path)
+    assert first.returncode in (0, 1) and "Traceback" not in first.stderr, first.stderr
+    with DeviceStore.open(store) as s:
+        after_first = s.examples("rocker_switch", "rocker.on")
+        runtime = [e for e in after_first if e.origin == "runtime"]
+        assert len(after_first) > before and len(runtime) == first.stdout.count("recorded ")
+    second = cli("run", str(tree), store=store, tmp_path=tmp_path)
+    assert second.returncode in (0, 1) and "Traceback" not in second.stderr
+    with DeviceStore.open(store) as s:
+        assert len(s.examples("rocker_switch", "rocker.on")) > len(after_first)
+    events = [json.loads(l) for l in (tmp_path / "t.jsonl").read_text().splitlines()]
+    assert any("act(rocker_switch, rocker.on)" in e["node"] for e in events)
+    shown = subprocess.run([sys.executable, "-m", "executive.trace", str(tmp_path / "t.jsonl")],
+                           capture_output=True, text=True, timeout=60)
+    assert shown.returncode == 0 and "act(rocker_switch, rocker.on)" in shown.stdout
+
+
+def test_unknown_device_exits_with_one_line(tmp_path):
+    """`tour --device` with a wrong name: exit non-zero, one line, a suggestion."""
+    proc = cli("tour", "--device", "rocker_swich", store=tmp_path / "s.db", tmp_path=tmp_path)
+    lines = proc.stderr.strip().splitlines()
+    assert proc.returncode != 0 and len(lines) == 1 and "did you mean 'rocker_switch'" in lines[0]

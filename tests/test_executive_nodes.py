@@ -1,0 +1,223 @@
+"""Each executive node alone, against the stand-in robot and scripted skills (no simulator)."""
+import numpy as np
+import pytest
+from py_trees.common import Status
+
+from executive.context import Context
+from executive.nodes import (Act, Applicable, ChoosePracticePose, Converged, Labelled,
+                             MarkPoseConverged, NavToDevice, NavToPose, Perceive, Record,
+                             RegisterDevice, SelectPoint, Verify, LEAF_NODES)
+from executive.settings import Settings
+from executive.testing import DEVICE, WallRobot, scripted_pair, stand_in_home
+from learning import DeviceStore
+from learning.errors import ConfigError, NavigationError
+from perception.features import PatchFeatures
+from skills.api import Outcome
+from skills.registry import SkillRegistry
+
+ON, OFF = "scripted.on", "scripted.off"
+
+
+@pytest.fixture
+def world(tmp_path):
+    pair = scripted_pair(lambda p: p[2] > 1.0)
+    handles = dict(robot=WallRobot(), store=DeviceStore.open(tmp_path / "s.db"),
+                   registry=SkillRegistry.from_classes(pair), home=stand_in_home(),
+                   rng=np.random.default_rng(0), trace=None, context=Context(),
+                   settings=Settings(candidates_practice=40, candidates_runtime=40,
+                                     pca_components=8, features=PatchFeatures((9, 17), 5)))
+    yield handles
+    handles["store"].close()
+
+
+def tick(node, handles, limit=200):
+    """Set up and tick a node until it stops running; return (status, ticks)."""
+    node.setup(**handles)
+    for n in range(1, limit + 1):
+        node.tick_once()
+        if node.status != Status.RUNNING:
+            return node.status, n
+    return node.status, limit
+
+
+def registered(world):
+    assert tick(RegisterDevice(device=DEVICE), world)[0] == Status.SUCCESS
+
+
+def perceived(world, skill=ON, **kw):
+    registered(world)
+    status, _ = tick(Perceive(device=DEVICE, skill=skill, fit_basis=True, **kw), world)
+    assert status == Status.SUCCESS
+    return world["context"].state(DEVICE, skill)
+
+
+def test_every_node_builds_without_a_robot_and_declares_parameters():
+    """Every leaf node can be constructed from its declared parameters alone, with a docstring."""
+    for cls in LEAF_NODES:
+        required = {p.name: ("x" if p.type is str else 1) for p in cls.parameters if p.required}
+        node = cls(**required)
+        assert node.name and cls.kind and cls.summary and cls.__doc__
+        assert all(p.description for p in cls.parameters)
+
+
+def test_unknown_parameter_is_a_config_error():
+    """A parameter a node does not declare is rejected with a suggestion."""
+    with pytest.raises(ConfigError, match="did you mean 'skill'"):
+        Act(device=DEVICE, skil=ON)
+
+
+def test_nav_to_pose_drives_there_over_several_ticks(world):
+    """NavToPose runs the navigation motion tick by tick and ends at the pose."""
+    status, ticks = tick(NavToPose(pose=[1.0, 2.0, 0.5]), world)
+    assert status == Status.SUCCESS and ticks > 1
+    assert world["robot"].pose.x == 1.0 and world["robot"].calls_to("navigate_to")
+
+
+def test_nav_to_device_uses_the_stored_parking_pose(world):
+    """NavToDevice reads the parking pose from the store; without the device it is a fault."""
+    status, _ = tick(NavToDevice(device=DEVICE), world)
+    assert status == Status.FAILURE and "no device" in world["context"].fault
+    world["context"] = Context()
+    registered(world)
+    assert tick(NavToDevice(device=DEVICE), world)[0] == Status.SUCCESS
+
+
+def test_navigation_failure_is_a_fault_with_the_reason(world):
+    """A NavigationError from the robot becomes FAILURE with the reason, recorded as a fault."""
+    world["robot"].nav_fails = True
+    status, _ = tick(NavToPose(pose=[1.0, 0.0, 0.0]), world)
+    assert status == Status.FAILURE and "no path" in world["context"].fault
+
+
+def test_perceive_samples_candidates_and_fits_the_basis(world):
+    """Perceive parks the tool, looks at the hint, captures and projects candidate features."""
+    state = perceived(world)
+    calls = [c.method for c in world["robot"].calls if c.method in
+             ("move_tool_home", "look_at", "capture")]
+    assert calls == ["move_tool_home", "look_at", "capture"]
+    assert len(state.capture.indices) == 40 and state.capture.features.shape == (40, 8)
+    record = world["store"].skill_record(DEVICE, OFF)
+    assert record is not None and record.basis is not None     # shared with the complement
+
+
+def test_perceive_without_basis_and_with_empty_cloud_fail_clearly(world):
+    """No PCA basis, or an empty point cloud, is a fault that says so."""
+    registered(world)
+    assert tick(Perceive(device=DEVICE, skill=ON), world)[0] == Status.FAILURE
+    assert "no PCA basis" in world["context"].fault
+    world["context"] = Context()
+    world["robot"].empty_cloud = True
+    assert tick(Perceive(device=DEVICE, skill=ON, fit_basis=True), world)[0] == Status.FAILURE
+    assert "empty point cloud" in world["context"].fault
+
+
+def test_perceive_reports_a_device_out_of_view(world):
+    """A reference far from every cloud point is 'out of view'."""
+    registered(world)
+    world["robot"].pose = __import__("skills").Pose2D(0.0, 3.0, 0.0)
+    assert tick(Perceive(device=DEVICE, skill=ON, fit_basis=True), world)[0] == Status.FAILURE
+    assert "out of view" in world["context"].fault
+
+
+def test_select_point_random_before_a_model_then_active(world):
+    """Without both labels SelectPoint picks at random; 'mode' picks nearest the reference."""
+    state = perceived(world)
+    node = SelectPoint(device=DEVICE, skill=ON, strategy="active")
+    assert tick(node, world)[0] == Status.SUCCESS and "no classifier" in node.feedback_message
+    assert state.point is not None and state.selected is not None
+    tick(SelectPoint(device=DEVICE, skill=ON, strategy="mode"), world)
+    d = np.linalg.norm(state.capture.points - state.capture.reference, axis=1)
+    assert state.selected == int(np.argmin(d))
+
+
+def test_act_advances_the_skill_one_tick_at_a_time_and_verify_reads_it(world):
+    """Act stays RUNNING while the skill yields, then Verify reports its outcome."""
+    state = perceived(world)
+    state.point = state.capture.points[0]
+    state.selected = 0
+    act = Act(device=DEVICE, skill=ON)
+    act.setup(**world)
+    statuses = []
+    for _ in range(10):
+        act.tick_once()
+        statuses.append(act.status)
+        if act.status != Status.RUNNING:
+            break
+    assert statuses[:3] == [Status.RUNNING] * 3 and statuses[-1] == Status.SUCCESS
+    expected = state.point[2] > 1.0
+    assert state.outcome.success == expected and state.tries == 1
+    assert tick(Verify(device=DEVICE, skill=ON), world)[0] == (
+        Status.SUCCESS if expected else Status.FAILURE)
+
+
+def test_terminating_act_closes_the_skill_and_stops_the_arm(world):
+    """Interrupting Act mid-run closes the generator; the skill's finally stops the robot."""
+    state = perceived(world)
+    state.point, state.selected = state.capture.points[0], 0
+    act = Act(device=DEVICE, skill=ON)
+    act.setup(**world)
+    act.tick_once()
+    assert act.status == Status.RUNNING
+    stops = world["robot"].stop_calls
+    act.stop(Status.INVALID)
+    assert world["robot"].stop_calls == stops + 1 and "interrupted" in act.feedback_message
+    assert state.outcome is None
+
+
+def test_a_plugin_that_raises_fails_naming_the_plugin(world):
+    """A non-homeskills exception inside a skill is caught at Act and names the plugin."""
+    world["registry"] = SkillRegistry.from_classes(scripted_pair(raises=ZeroDivisionError("x")))
+    state = perceived(world)
+    state.point, state.selected = state.capture.points[0], 0
+    stops = world["robot"].stop_calls
+    assert tick(Act(device=DEVICE, skill=ON), world)[0] == Status.FAILURE
+    assert "skill plugin 'scripted.on'" in world["context"].fault
+    assert "ZeroDivisionError" in world["context"].fault
+    assert world["robot"].stop_calls == stops + 1
+
+
+def test_record_appends_once_and_refits(world):
+    """Record commits the example (label, point, frame, origin, tag) and refits the model."""
+    state = perceived(world)
+    world["context"].tag = "trial-7"
+    for i, ok in ((0, True), (1, False)):
+        state.selected, state.point = i, state.capture.points[i]
+        state.outcome = Outcome(ok, None, "scripted")
+        assert tick(Record(device=DEVICE, skill=ON, origin="practice"), world)[0] == Status.SUCCESS
+    tick(Record(device=DEVICE, skill=ON), world)          # the same candidate again: no-op
+    examples = world["store"].examples(DEVICE, ON)
+    assert [e.label for e in examples] == [True, False]
+    assert {e.origin for e in examples} == {"practice"} and examples[0].tag == "trial-7"
+    assert np.allclose(examples[1].point, state.capture.points[1])
+    assert world["store"].model(DEVICE, ON) is not None
+    assert tick(Labelled(device=DEVICE, skill=ON), world)[0] == Status.SUCCESS
+    assert tick(Labelled(device=DEVICE, skill=OFF), world)[0] == Status.FAILURE
+
+
+def test_converged_needs_a_model(world):
+    """Converged is FAILURE without a classifier, and answers once one exists."""
+    state = perceived(world)
+    assert tick(Converged(device=DEVICE, skill=ON), world)[0] == Status.FAILURE
+    for i in range(8):
+        state.selected, state.point = i, state.capture.points[i]
+        state.outcome = Outcome(bool(state.point[2] > 1.0) if i > 1 else i == 0, None)
+        tick(Record(device=DEVICE, skill=ON), world)
+    node = Converged(device=DEVICE, skill=ON)
+    assert tick(node, world)[0] in (Status.SUCCESS, Status.FAILURE)
+    assert "converged" in node.feedback_message
+
+
+def test_applicable_and_practice_pose_bookkeeping(world):
+    """After ON succeeded, ON is not applicable; poses are chosen round-robin and marked."""
+    registered(world)
+    world["context"].last_success[DEVICE] = ON
+    assert tick(Applicable(device=DEVICE, skill=ON), world)[0] == Status.FAILURE
+    assert tick(Applicable(device=DEVICE, skill=OFF), world)[0] == Status.SUCCESS
+    chosen = []
+    for _ in range(3):
+        assert tick(ChoosePracticePose(device=DEVICE), world)[0] == Status.SUCCESS
+        chosen.append((world["context"].practice_skill[DEVICE],
+                       world["context"].practice_pose[DEVICE][0]))
+    assert chosen == [(OFF, 0), (OFF, 1), (OFF, 0)]
+    tick(MarkPoseConverged(device=DEVICE, skill=OFF), world)
+    assert world["store"].device(DEVICE).converged[OFF] == (True, False)

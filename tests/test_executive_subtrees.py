@@ -1,0 +1,130 @@
+"""The paper's subtrees, tick by tick, on the stand-in robot and scripted skills."""
+import numpy as np
+import pytest
+from py_trees.common import Status
+
+from executive.context import Context
+from executive.runner import run_tree
+from executive.settings import Settings
+from executive.subtrees import BuildEnv, operate, tour, training
+from executive.testing import DEVICE, WallRobot, scripted_pair, stand_in_home
+from executive.tracing import Tracer
+from learning import DeviceStore
+from perception.features import PatchFeatures
+from skills.registry import SkillRegistry
+
+ON, OFF = "scripted.on", "scripted.off"
+
+
+@pytest.fixture
+def session(tmp_path):
+    pair = scripted_pair(lambda p: p[2] > 1.0)
+    s = dict(robot=WallRobot(), store=DeviceStore.open(tmp_path / "s.db"),
+             registry=SkillRegistry.from_classes(pair), home=stand_in_home(),
+             rng=np.random.default_rng(1),
+             settings=Settings(candidates_practice=40, candidates_runtime=40, pca_components=8,
+                               features=PatchFeatures((9, 17), 5)))
+    s["log"] = pair[0].log
+    yield s
+    s["store"].close()
+
+
+def run(session, root, origin="runtime", **kw):
+    tracer = Tracer()
+    handles = {k: v for k, v in session.items() if k != "log"}
+    context = Context(origin=origin, **kw)
+    return run_tree(root, context=context, tracer=tracer, **handles), context, tracer
+
+
+def leaf_order(tracer):
+    """The leaves in the order they finished (SUCCESS/FAILURE), by kind."""
+    return [e["node"].rsplit("/", 1)[-1].split("(")[0] for e in tracer.events
+            if e["status"] in ("SUCCESS", "FAILURE") and "(" in e["node"].rsplit("/", 1)[-1]]
+
+
+def test_tour_runs_the_pair_until_both_skills_have_both_labels(session):
+    """The tour stores the device, fits the basis and gets a success and a failure per skill."""
+    env = BuildEnv(session["home"], session["registry"])
+    result, _, tracer = run(session, tour(env, DEVICE), origin="tour")
+    assert result.ok
+    order = leaf_order(tracer)
+    assert order[:3] == ["register_device", "nav_to_device", "perceive"]
+    assert order[3:7] == ["select_point", "act", "record", "verify"]
+    for skill in (ON, OFF):
+        neg, pos = session["store"].counts(DEVICE, skill)
+        assert neg >= 1 and pos >= 1
+    assert {e.origin for e in session["store"].examples(DEVICE, ON)} == {"tour"}
+
+
+def test_tour_fails_clearly_when_a_success_never_comes(session):
+    """A skill that never succeeds exhausts the attempts: FAILURE, not a hang."""
+    session["registry"] = SkillRegistry.from_classes(scripted_pair(lambda p: False))
+    env = BuildEnv(session["home"], session["registry"])
+    result, _, _ = run(session, tour(env, DEVICE, max_attempts=4), origin="tour")
+    assert result.status == Status.FAILURE and not result.fault
+    assert session["store"].counts(DEVICE, ON) == (4, 0)
+
+
+def test_retry_after_failure_records_and_reselects_from_the_same_capture(session):
+    """operate: a failure is recorded, the next point comes from the same frame, success ends."""
+    env = BuildEnv(session["home"], session["registry"])
+    run(session, tour(env, DEVICE), origin="tour")
+    # make the first runtime pick fail: success only well above the hint
+    session["registry"] = SkillRegistry.from_classes(scripted_pair(lambda p: p[2] > 1.06))
+    result, context, tracer = run(session, operate(env, DEVICE, ON, tries=6), tag="t1")
+    runtime = session["store"].examples(DEVICE, ON, origin="runtime")
+    assert len(runtime) == context.state(DEVICE, ON).tries >= 1
+    assert all(e.tag == "t1" for e in runtime)
+    assert len({e.frame_id for e in runtime}) == 1                 # one capture for all tries
+    assert len({tuple(e.point) for e in runtime}) == len(runtime)  # never the same point twice
+    if result.ok:
+        assert runtime[-1].label and not any(e.label for e in runtime[:-1])
+    order = leaf_order(tracer)
+    assert order[:2] == ["nav_to_device", "perceive"] and order.count("perceive") == 1
+    assert session["store"].discard("t1") == len(runtime)
+
+
+def test_complementary_swap_runs_the_complement_after_a_success(session):
+    """In practice, a success of B is followed by B* around the handed-over point."""
+    env = BuildEnv(session["home"], session["registry"])
+    run(session, tour(env, DEVICE), origin="tour")
+    session["log"].clear()
+    result, context, tracer = run(session, training(env, DEVICE, max_visits=2), origin="practice")
+    assert not result.fault
+    names = [name for name, _ in session["log"]]
+    assert OFF in names                   # the complement was practised after a success
+    swaps = [e for e in tracer.events if e["node"].endswith("swap to scripted.off")
+             and e["status"] == "SUCCESS"]
+    successes_on = [e for e in tracer.events if "verify(test_switch, scripted.on)" in e["node"]
+                    and e["status"] == "SUCCESS" and "label scripted.on" in e["node"]]
+    assert len(swaps) <= len(successes_on) + 1
+    practice = [e for e in session["store"].examples(DEVICE, ON) if e.origin == "practice"] + \
+        [e for e in session["store"].examples(DEVICE, OFF) if e.origin == "practice"]
+    assert practice and all(e.pose_id in (0, 1) for e in practice)
+    assert max(sum(1 for e in practice if e.frame_id == f) for f in {e.frame_id for e in practice}) <= 10
+
+
+def test_training_stops_when_every_pose_has_converged(session):
+    """Training with all poses flagged converged ends at once with SUCCESS, visiting nothing."""
+    env = BuildEnv(session["home"], session["registry"])
+    run(session, tour(env, DEVICE), origin="tour")
+    for skill in (ON, OFF):
+        for i in range(2):
+            session["store"].set_pose_converged(DEVICE, skill, i, True)
+    calls = len(session["robot"].calls_to("navigate_to"))
+    result, _, _ = run(session, training(env, DEVICE, max_visits=5), origin="practice")
+    assert result.ok and len(session["robot"].calls_to("navigate_to")) == calls
+
+
+def test_a_fault_stops_the_tree_and_keeps_what_was_recorded(session):
+    """A plugin exception mid-operation stops the run with a fault; earlier examples stay."""
+    env = BuildEnv(session["home"], session["registry"])
+    run(session, tour(env, DEVICE), origin="tour")
+    before = session["store"].counts(DEVICE, ON)
+    session["registry"] = SkillRegistry.from_classes(scripted_pair(raises=RuntimeError("boom")))
+    stops = session["robot"].stop_calls
+    result, _, tracer = run(session, operate(env, DEVICE, ON, tries=3))
+    assert result.fault and "RuntimeError: boom" in result.fault
+    assert session["store"].counts(DEVICE, ON) == before
+    assert session["robot"].stop_calls > stops
+    assert any(e["status"] == "FAILURE" and "fault" in e["message"] for e in tracer.events)

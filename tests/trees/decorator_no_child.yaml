@@ -1,0 +1,3 @@
+# expect-line: 3
+tree:
+  retry: {tries: 2}

@@ -1,0 +1,6 @@
+# expect-line: 5
+tree:
+  operate:
+    device: orange_switch
+    device: ornate_switch
+    skill: light_switch.down

@@ -1,0 +1,3 @@
+# expect-line: 2
+trees:
+  operate: {device: orange_switch, skill: light_switch.down}

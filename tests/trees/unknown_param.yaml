@@ -1,0 +1,3 @@
+# expect-line: 3
+tree:
+  operate: {device: orange_switch, skill: light_switch.down, triess: 3}

@@ -1,0 +1,3 @@
+# expect-line: 3
+tree:
+  training: {devce: orange_switch}

@@ -1,0 +1,6 @@
+# expect-line: 5
+tree:
+  operate:
+    device: orange_switch
+    tries: three
+    skill: light_switch.down

@@ -1,0 +1,164 @@
+"""``SimWorld``: one simulated home in its own pybullet DIRECT client, with its robot.
+
+Everything random — navigation error, depth noise, daylight drift, the arm's execution noise —
+draws from generators spawned from the one ``seed``, each its own stream, so the same seed gives
+the same images and outcomes and adding captures does not change navigation errors.
+Ground truth (:meth:`ground_truth`, :meth:`true_pose`) is for tests and the evaluation only.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pybullet as p
+
+from perception.frame import Frame
+from skills.robot import Pose2D
+from worlds import engine
+from worlds.arm import Arm, ArmConfig
+from worlds.camera import CameraSpec, HeadCamera
+from worlds.devices import build_device
+from worlds.home import Home, load_home
+from worlds.navigation import NavigationErrorModel
+from worlds.robot import SimRobot
+from worlds.scene import LightingModel, build_scene
+
+__all__ = ["SimWorld"]
+
+
+class SimWorld:
+    """A home built in pybullet, its devices, and ``robot`` (a :class:`SimRobot`).
+
+    ``home`` is a :class:`Home` or a name/path for :func:`worlds.load_home`;
+    ``image_size`` is (width, height) of the head camera's images.
+    """
+
+    def __init__(self, home: Home | str | Path, seed: int = 0,
+                 image_size: tuple[int, int] = (640, 480), *,
+                 camera: CameraSpec | None = None,
+                 navigation_error: NavigationErrorModel | None = None,
+                 arm: ArmConfig | None = None):
+        self.home = home if isinstance(home, Home) else load_home(home)
+        self.seed = int(seed)
+        streams = np.random.SeedSequence(self.seed).spawn(4)
+        self.navigation_rng, camera_rng, light_rng, arm_rng = (np.random.default_rng(s)
+                                                               for s in streams)
+        self.navigation_error = navigation_error or NavigationErrorModel()
+        self._steps = 0
+        self._true_pose = self.home.robot.start_pose
+        self.client = engine.new_client(self.seed)
+        try:
+            self.scene_bodies = build_scene(self.client, self.home)
+            self.devices = {}
+            for name, spec in self.home.devices.items():
+                device = build_device(self.client, spec, spec.T_map_device)
+                if spec.initial_state:
+                    device.set_state(**spec.initial_state)
+                self.devices[name] = device
+            self.arm = Arm(self.client, self.step, self._T_map_base, arm_rng, arm)
+            no_depth = [link for d in self.devices.values() for link in d.no_depth_links]
+            self.camera = HeadCamera(self.client, camera or CameraSpec(), image_size, camera_rng,
+                                     no_depth)
+            self.lighting = LightingModel(self.home, light_rng)
+            self.robot = SimRobot(self)
+        except BaseException:
+            p.disconnect(self.client)
+            raise
+
+    # --- time and physics -------------------------------------------------------------------
+    def step(self, n: int = 1) -> None:
+        """Run ``n`` physics steps, each preceded by every device's ``before_step``."""
+        devices = list(self.devices.values())
+        for _ in range(int(n)):
+            for device in devices:
+                device.before_step()
+            p.stepSimulation(physicsClientId=self.client)
+            self._steps += 1
+
+    def advance_clock(self, n: int = 1) -> None:
+        """Let ``n`` physics steps of robot time pass without simulating them.
+
+        Only for stretches where nothing in the world moves (the base driving with the tool
+        stowed, long after the devices came to rest): it skips the physics, not the time.
+        """
+        self._steps += int(n)
+
+    @property
+    def time(self) -> float:
+        """Robot time in seconds (physics steps × the engine's time step)."""
+        return self._steps * engine.PHYSICS_DT
+
+    # --- the base's truth -------------------------------------------------------------------
+    def true_pose(self) -> Pose2D:
+        """Where the base really is (tests and evaluation only)."""
+        return self._true_pose
+
+    def _set_true_pose(self, pose: Pose2D) -> None:
+        self._true_pose = pose
+
+    def _T_map_base(self) -> np.ndarray:
+        return self._true_pose.matrix()
+
+    def place_robot(self, pose: Pose2D) -> None:
+        """Put the base exactly at ``pose`` and make the robot believe it (tests, demos)."""
+        self._true_pose = Pose2D(float(pose.x), float(pose.y), float(pose.theta))
+        self.robot._reset_belief(self._true_pose)
+        self.arm.on_base_moved()
+
+    # --- devices and lights -----------------------------------------------------------------
+    def _device(self, name: str):
+        try:
+            return self.devices[name]
+        except KeyError:
+            raise KeyError(f"home '{self.home.name}' has no device '{name}' "
+                           f"(devices: {', '.join(self.devices)})") from None
+
+    def ground_truth(self, name: str) -> dict[str, Any]:
+        """The device's true state, plus ``light_on`` for switches (tests and evaluation only)."""
+        device = self._device(name)
+        state = dict(device.state())
+        light = device.light_on()
+        if light is not None:
+            state["light_on"] = bool(light)
+        return state
+
+    def set_device_state(self, name: str, **state: Any) -> None:
+        """Put a device into a known state (tests and evaluation only)."""
+        self._device(name).set_state(**state)
+
+    def lights_on(self) -> dict[str, bool]:
+        """Which rooms' ceiling lights are on (a room is lit when any of its switches is on)."""
+        lit = {room.name: False for room in self.home.rooms}
+        for name, device in self.devices.items():
+            room = self.home.devices[name].light
+            if room is not None and device.light_on():
+                lit[room] = True
+        return lit
+
+    # --- rendering --------------------------------------------------------------------------
+    def _render(self, frame_id: str = "") -> Frame:
+        T_map_base = self._T_map_base()
+        T_map_cam = T_map_base @ self.camera.T_base_cam()
+        target = T_map_cam[:3, 3] + T_map_cam[:3, 2]
+        light = self.lighting.at(self.time, T_map_cam[:3, 3], target, self.lights_on())
+        return self.camera.render(T_map_base, light, self.time, frame_id)
+
+    # --- lifetime ---------------------------------------------------------------------------
+    def close(self) -> None:
+        """Disconnect the pybullet client (idempotent)."""
+        if self.client is not None and self.client >= 0:
+            try:
+                p.disconnect(self.client)
+            except p.error:  # pragma: no cover - already gone
+                pass
+            self.client = -1
+
+    def __enter__(self) -> "SimWorld":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __repr__(self) -> str:
+        return f"SimWorld({self.home.name!r}, seed={self.seed})"
