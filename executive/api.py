@@ -11,6 +11,8 @@ Each takes a :class:`executive.wiring.Session` and runs a tree built from the su
 """
 from __future__ import annotations
 
+import contextlib
+
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
@@ -59,13 +61,21 @@ class DeviceProgress:
 
 
 def _run(session, root, context: Context, trace: str | Path | Tracer | None) -> RunResult:
-    tracer = trace if isinstance(trace, Tracer) else Tracer(trace, clock=_clock(session))
+    with _tracing(session, trace) as tracer:
+        return run_tree(root, context=context, tracer=tracer, **session.handles())
+
+
+@contextlib.contextmanager
+def _tracing(session, trace: str | Path | Tracer | None):
+    """One tracer for a whole operation: a path is opened once, a Tracer is used as it is."""
+    if isinstance(trace, Tracer):
+        yield trace
+        return
+    tracer = Tracer(trace, clock=_clock(session))
     try:
-        result = run_tree(root, context=context, tracer=tracer, **session.handles())
+        yield tracer
     finally:
-        if not isinstance(trace, Tracer):
-            tracer.close()
-    return result
+        tracer.close()
 
 
 def _clock(session):
@@ -102,19 +112,23 @@ def tour(session, device: str | None = None, *, max_attempts: int = 30,
          trace: str | Path | Tracer | None = None) -> list[DeviceProgress]:
     """Home-tour initialization of every tour device (or one); returns what it stored."""
     env = BuildEnv(session.home, session.registry)
-    done = []
-    for name in tour_devices(session, device):
-        result = _run(session, tour_tree(env, name, max_attempts=max_attempts,
-                                         sigma=session.settings.tour_sigma),
-                      Context(origin="tour"), trace)
-        _check(result, f"tour of '{name}'")
-        if not result.ok:
-            counts = progress(session, name).labels
-            raise RobotError(f"tour of '{name}' did not get a success and a failure of each "
-                             f"skill in {max_attempts} attempts: " +
-                             ", ".join(f"{s} {p}+/{n}-" for s, (n, p) in counts.items()))
-        done.append(progress(session, name))
-    return done
+    with _tracing(session, trace) as tracer:
+        return [_tour_one(session, env, name, max_attempts, tracer)
+                for name in tour_devices(session, device)]
+
+
+def _tour_one(session, env: BuildEnv, name: str, max_attempts: int,
+              tracer: Tracer) -> DeviceProgress:
+    result = _run(session, tour_tree(env, name, max_attempts=max_attempts,
+                                     sigma=session.settings.tour_sigma),
+                  Context(origin="tour"), tracer)
+    _check(result, f"tour of '{name}'")
+    if not result.ok:
+        counts = progress(session, name).labels
+        raise RobotError(f"tour of '{name}' did not get a success and a failure of each "
+                         f"skill in {max_attempts} attempts: " +
+                         ", ".join(f"{s} {p}+/{n}-" for s, (n, p) in counts.items()))
+    return progress(session, name)
 
 
 def train(session, device: str | None = None, *, max_visits: int = 100,
@@ -130,23 +144,28 @@ def train(session, device: str | None = None, *, max_visits: int = 100,
         raise ConfigError(f"unknown strategy '{strategy}'{did_you_mean(strategy, STRATEGIES[:3])}")
     env = BuildEnv(session.home, session.registry)
     labels = labels or session.settings.labels_per_visit
-    out = []
-    for name in tour_devices(session, device):
-        session.store.device(name)            # a clear error when the tour has not stored it
-        visits = 0
-        context = Context(origin="practice", strategy=strategy)   # keeps the round-robin
-        while visits < max_visits:
-            root = training_tree(env, name, max_visits=1, labels=labels)
-            result = _run(session, root, context, trace)
-            _check(result, f"training of '{name}'")
-            visits += 1
-            state = progress(session, name)
-            if on_visit is not None:
-                on_visit(state)
-            if state.poses_done == state.poses_total:
-                break
-        out.append(progress(session, name))
-    return out
+    with _tracing(session, trace) as tracer:
+        return [_train_one(session, env, name, max_visits, labels, strategy, tracer, on_visit)
+                for name in tour_devices(session, device)]
+
+
+def _train_one(session, env: BuildEnv, name: str, max_visits: int, labels: int,
+               strategy: str | None, tracer: Tracer,
+               on_visit: Callable[[DeviceProgress], None] | None) -> DeviceProgress:
+    session.store.device(name)            # a clear error when the tour has not stored it
+    visits = 0
+    context = Context(origin="practice", strategy=strategy)   # keeps the round-robin
+    while visits < max_visits:
+        root = training_tree(env, name, max_visits=1, labels=labels)
+        result = _run(session, root, context, tracer)
+        _check(result, f"training of '{name}'")
+        visits += 1
+        state = progress(session, name)
+        if on_visit is not None:
+            on_visit(state)
+        if state.poses_done == state.poses_total:
+            break
+    return progress(session, name)
 
 
 def operate(session, device: str, skill: str, *, tries: int = 3, strategy: str = "mode",

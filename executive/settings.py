@@ -20,7 +20,10 @@ class Settings:
     code: 3,000 / 1,500); ``pca_components``: PCA dimensions (50); ``tour_sigma``: σ of the
     spherical prior around the pointer hint during the tour (4 cm); ``labels_per_visit``: at most
     this many labels per practice visit (6); ``max_reference_offset``: a capture whose nearest
-    cloud point is further than this from the reference does not show the device.
+    cloud point is further than this from the reference does not show the device;
+    ``mode_weighting``: how execution picks the mode of the positive candidates — ``"decision"``
+    (ours: the KDE weighted by each candidate's SVM decision value, which keeps the mode off the
+    edge of the success region) or ``"none"`` (the paper: an unweighted KDE).
     """
 
     candidates_practice: int = 3000
@@ -29,4 +32,5 @@ class Settings:
     tour_sigma: float = 0.04
     labels_per_visit: int = 6
     max_reference_offset: float = 0.15
+    mode_weighting: str = "decision"
     features: Any = field(default_factory=_default_features)

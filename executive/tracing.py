@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import re
 import time
 from pathlib import Path
 from typing import IO, Any
@@ -18,6 +19,14 @@ def node_path(node: py_trees.behaviour.Behaviour) -> str:
         names.append(node.name)
         node = node.parent
     return "/".join(reversed(names))
+
+
+def _shape(node: py_trees.behaviour.Behaviour) -> str:
+    """The feedback that makes a new trace line: while RUNNING, a message that only counts on
+    ("driving (tick 93)") is not news."""
+    if node.status == py_trees.common.Status.RUNNING:
+        return re.sub(r"[-+]?\d[\d.]*", "#", node.feedback_message)
+    return node.feedback_message
 
 
 class Tracer:
@@ -37,10 +46,10 @@ class Tracer:
             self._file = self.path.open("w", encoding="utf-8")
 
     def after_tick(self, root: py_trees.behaviour.Behaviour, tick: int) -> None:
-        """Record every node whose status or feedback changed in this tick."""
+        """Record every node whose status or (beyond counters) feedback changed in this tick."""
         now = float(self.clock())
         for node in root.iterate():
-            seen = (node.status.value, node.feedback_message)
+            seen = (node.status.value, _shape(node))
             if self._last.get(id(node)) == seen:
                 continue
             if node.status == py_trees.common.Status.INVALID and id(node) not in self._last:

@@ -1,11 +1,15 @@
 """A point cloud registered to the RGB image it came from, in the robot base frame."""
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import open3d as o3d
 
 from learning.errors import PerceptionError
 from perception.frame import Frame
+
+if TYPE_CHECKING:
+    import open3d as o3d
 
 __all__ = ["RegisteredCloud", "project_points"]
 
@@ -61,12 +65,14 @@ class RegisteredCloud:
     def o3d(self) -> o3d.geometry.PointCloud:
         """The cloud as an open3d PointCloud (built on first use)."""
         if self._o3d is None:
+            import open3d as o3d                # imported on first use: it takes ~1 s to load
             self._o3d = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(self.points))
         return self._o3d
 
     def nearest(self, query: np.ndarray) -> int:
         """Index of the cloud point nearest to the 3D ``query`` (base frame)."""
         if self._tree is None:
+            import open3d as o3d
             self._tree = o3d.geometry.KDTreeFlann(self.o3d)
         q = np.asarray(query, dtype=np.float64).reshape(3)
         found, idx, _ = self._tree.search_knn_vector_3d(q, 1)

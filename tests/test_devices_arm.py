@@ -121,3 +121,23 @@ def test_on_base_moved_parks_the_tool_at_home(toggle_bench):
     assert np.allclose(world.arm.tool_position(), world.arm.config.home, atol=0.004)
     world.T_map_base = np.eye(4)
     world.arm.on_base_moved()
+
+
+def test_stowed_tool_is_out_of_the_head_cameras_view():
+    """From every tour stop, looking at the device, no part of the stowed tool is in the image."""
+    from worlds.sim import SimWorld
+    with SimWorld("aware_home", seed=0, image_size=(80, 60)) as world:
+        home = np.asarray(world.arm.config.home)
+        corners = np.array([[dx, dy, dz] for dx in (-0.07, 0.0) for dy in (-0.02, 0.02)
+                            for dz in (-0.035, 0.035)]) + home
+        for stop in world.home.tour:
+            world.place_robot(stop.parking_pose)
+            hint_base = np.linalg.inv(world.true_pose().matrix()) @ np.append(stop.hint, 1.0)
+            _finish(world.robot.look_at(hint_base[:3]))
+            frame = world.robot.capture()
+            T_cam_base = np.linalg.inv(frame.T_base_cam)
+            cam = (T_cam_base @ np.c_[corners, np.ones(len(corners))].T)[:3]
+            uv = (frame.K @ cam)[:2] / cam[2]
+            inside = ((cam[2] > 0) & (uv[0] >= 0) & (uv[0] < frame.width) & (uv[1] >= 0)
+                      & (uv[1] < frame.height))
+            assert not inside.any(), f"tool visible from {stop.device}'s parking pose"

@@ -48,15 +48,16 @@ def _successes_within(truth, ys, zs, y_range, z_range):
 
 def test_toggle_up_succeeds_only_on_a_band_below_the_pivot():
     """Slide-up flips the toggle from 1–4 cm below the pivot within ~1 cm sideways; it fails
-    at the pivot, above it, far left/right, and on the wall below the plate."""
-    ys = np.array([-3, -2, -1.5, -1, -0.5, 0, 0.5, 1, 1.5, 2, 3]) * CM
+    at the pivot, above it, far left/right, on the wall beside the plate and below it."""
+    ys = np.array([-5, -3, -2, -1.5, -1, -0.5, 0, 0.5, 1, 1.5, 2, 3, 5]) * CM
     zs = np.array([-8, -6.5, -5, -4, -3, -2, -1, 0, 1, 2]) * CM
     verified, truth = _run_probe("toggle", LightSwitchUp(), ys, zs)
     _assert_compact(verified, truth)
     assert _successes_within(truth, ys, zs, (-1.5 * CM, 1.5 * CM), (-4.5 * CM, -0.5 * CM))
     assert 6 <= truth.sum() <= 30
     assert truth[_cell(ys, zs, 0, -2 * CM)]
-    for y, z in ((0, 0), (0, 1 * CM), (-3 * CM, -2 * CM), (3 * CM, -2 * CM), (0, -8 * CM),
+    for y, z in ((0, 0), (0, 1 * CM), (-3 * CM, -2 * CM), (3 * CM, -2 * CM), (5 * CM, -2 * CM),
+                 (-5 * CM, -2 * CM), (0, -8 * CM),
                  (0, -6.5 * CM)):
         assert not truth[_cell(ys, zs, y, z)], f"succeeded at y={y}, z={z}"
 

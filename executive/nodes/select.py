@@ -70,7 +70,9 @@ class SelectPoint(ExecutiveNode):
     def _mode(self, model, capture, untried):
         from learning import choose_point
         decision = np.asarray(model.decision_function(capture.features[untried]))
-        i, reason = choose_point(capture.points[untried], decision)
+        weighting = self.handles["settings"].mode_weighting
+        i, reason = choose_point(capture.points[untried], decision,
+                                 weights=None if weighting == "none" else weighting)
         return untried[int(i)], reason
 
     def _learning(self, strategy, model, capture, untried, state):

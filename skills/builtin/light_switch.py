@@ -35,7 +35,7 @@ _PARAMETERS = (
     Param("spike", float, 4.0, "tool acceleration that ends the slide (m/s²)", 0.1, 100.0),
     Param("brightness_threshold", float, 0.10, "smallest relative change of mean image "
           "brightness that counts as the light changing", 0.005, 2.0),
-    Param("next_offset", float, 0.04, "vertical offset of the complement's next_point (m)",
+    Param("next_offset", float, 0.05, "vertical offset of the complement's next_point (m)",
           0.0, 0.2),
 )
 

@@ -17,7 +17,7 @@ from scipy.spatial.transform import Rotation
 from learning.errors import ConfigError
 from worlds import meshes, textures
 
-__all__ = ["Device", "coerce", "texture_image", "visual_box", "DevicePlacer"]
+__all__ = ["Device", "coerce", "texture_image", "visual_box", "DevicePlacer", "set_link_dynamics"]
 
 
 class Device(ABC):

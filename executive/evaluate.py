@@ -1,0 +1,105 @@
+"""``python -m executive.evaluate``: the paper's evaluation in simulation, with a report.
+
+Per device: home tour → practice until converged → test trials (10 per skill, 5 for the HRL
+rocker: 110 over both homes) → the same trials with baselines (open loop, random and
+closest-to-boundary learners given the same labels) → learning curves on a held-out set labelled
+by execution → lifelong adaptation to a miscalibrated arm. Writes ``report.md`` with Tables 1
+and 2 beside the paper's numbers, and pictures.
+"""
+from __future__ import annotations
+
+import shlex
+import sys
+import time
+from pathlib import Path
+
+from executive.cli import guard, image_size
+
+__all__ = ["main", "build_parser", "config_from_args"]
+
+DEFAULT_HOMES = ("hrl_lab", "aware_home")
+
+
+def build_parser():
+    import argparse
+    p = argparse.ArgumentParser(prog="python -m executive.evaluate",
+                                description=__doc__.split("\n\n")[1].replace("\n", " "))
+    p.add_argument("--world", action="append", default=None, metavar="HOME",
+                   help="home name or file; repeat for several (default: hrl_lab and "
+                        "aware_home)")
+    p.add_argument("--device", default=None, help="only this device")
+    p.add_argument("--out", "--store", dest="out", default=None, metavar="DIR",
+                   help="report folder; the stores go in DIR/stores (default: "
+                        "./evaluation-<time>)")
+    p.add_argument("--seed", type=int, default=0, help="seed of every random choice")
+    p.add_argument("--trials", type=int, default=None,
+                   help="test trials per skill (default: 10, 5 for the HRL rocker)")
+    p.add_argument("--tries", type=int, default=5, help="executions per trial at most")
+    p.add_argument("--image-size", type=image_size, default=(640, 480), metavar="WxH",
+                   help="camera image size (default 640x480; patch windows scale with it)")
+    p.add_argument("--candidates", type=int, default=None, metavar="N",
+                   help="candidates per capture, practice and runtime (default 3000 / 1500)")
+    p.add_argument("--max-visits", type=int, default=100, help="practice visits per device")
+    p.add_argument("--labels-per-visit", type=int, default=6)
+    p.add_argument("--heldout", default="2x30", metavar="VIEWSxN",
+                   help="held-out set per skill: views × candidates (0x0 skips the curves)")
+    p.add_argument("--adapt-trials", type=int, default=20,
+                   help="trials per condition of the lifelong-adaptation run (0 skips it)")
+    p.add_argument("--baselines", default="open_loop,random,closest",
+                   help="comma-separated subset of open_loop,random,closest (or 'none')")
+    p.add_argument("--no-pictures", action="store_true", help="skip overlays and plots")
+    p.add_argument("--jobs", type=int, default=1, help="devices evaluated in parallel")
+    p.add_argument("--backend", default=None,
+                   help="joblib backend (default loky processes; 'ray' or 'dask' on a cluster)")
+    return p
+
+
+def config_from_args(args):
+    """The EvalConfig the options describe."""
+    from executive.evaluation import EvalConfig
+    from learning.errors import ConfigError
+    try:
+        views, per_view = (int(v) for v in args.heldout.lower().split("x"))
+    except ValueError:
+        raise ConfigError(f"--heldout expects VIEWSxN such as 2x30, got '{args.heldout}'") \
+            from None
+    names = () if args.baselines in ("", "none") else tuple(args.baselines.split(","))
+    unknown = set(names) - {"open_loop", "random", "closest"}
+    if unknown:
+        raise ConfigError(f"unknown baseline(s) {', '.join(sorted(unknown))}; choose from "
+                          f"open_loop, random, closest")
+    cfg = EvalConfig(seed=args.seed, image_size=tuple(args.image_size), trials=args.trials,
+                     max_tries=args.tries, max_visits=args.max_visits,
+                     labels_per_visit=args.labels_per_visit, heldout_views=views,
+                     heldout_candidates=per_view, adapt_trials=args.adapt_trials,
+                     baselines=names, pictures=not args.no_pictures)
+    if args.candidates:
+        cfg.candidates_practice = cfg.candidates_runtime = args.candidates
+    return cfg
+
+
+@guard
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    from executive.evaluation import evaluate, write_report
+    from executive.evaluation.report import five_lines
+    from executive.evaluation.tables import summarise
+    cfg = config_from_args(args)
+    homes = tuple(args.world or DEFAULT_HOMES)
+    out = Path(args.out or f"evaluation-{time.strftime('%Y%m%d-%H%M%S')}")
+    command = "python -m executive.evaluate " + " ".join(
+        shlex.quote(a) for a in (sys.argv[1:] if argv is None else argv))
+    t0 = time.perf_counter()
+    results = evaluate(cfg, out, homes, device=args.device, jobs=args.jobs,
+                       backend=args.backend)
+    wall = time.perf_counter() - t0
+    report = write_report(out, results, command=command, wall_s=wall)
+    print()
+    for line in five_lines(summarise(results)):
+        print(line)
+    print(f"report: {report.resolve()}  ({wall:.0f} s)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

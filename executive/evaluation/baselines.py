@@ -1,0 +1,68 @@
+"""Learners to compare with active learning, trained from the same home tour.
+
+Each baseline gets its own store holding a copy of the active learner's tour (device record,
+PCA basis, hyperparameters, tour examples) and is then trained with another selection strategy
+('random', 'closest') until it holds the same number of labels per skill as the active learner.
+"""
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+from learning.store import DeviceStore
+
+__all__ = ["copy_tour", "train_to_budget", "trim_to_budget"]
+
+
+class _BudgetReached(Exception):
+    """Raised from the visit callback to end training once every skill has its labels."""
+
+
+def copy_tour(source: DeviceStore, device: str, path: str | Path) -> DeviceStore:
+    """A new store at ``path`` with only what the home tour of ``device`` left in ``source``."""
+    path = Path(path)
+    for suffix in ("", "-wal", "-shm"):
+        Path(str(path) + suffix).unlink(missing_ok=True)
+    target = DeviceStore.open(path)
+    record = source.device(device)
+    target.add_device(dataclasses.replace(record, converged={}), replace=True)
+    for skill in record.skills:
+        skill_record = source.skill_record(device, skill)
+        if skill_record is not None:
+            target.set_skill(device, skill, basis=skill_record.basis,
+                             hyperparams=dict(skill_record.hyperparams),
+                             features=dict(skill_record.features))
+        for example in source.examples(device, skill, origin="tour"):
+            target.append(device, skill, dataclasses.replace(example, id=None))
+    return target
+
+
+def train_to_budget(session, device: str, budget: dict[str, int], strategy: str, *,
+                    max_visits: int, on_visit=None) -> int:
+    """Practise with ``strategy`` until every skill holds at least its ``budget`` of labels
+    (or ``max_visits``); then trim each skill to exactly its budget. Returns the visits made."""
+    from executive.api import train
+    visits = 0
+
+    def visit(state):
+        nonlocal visits
+        visits += 1
+        if on_visit is not None:
+            on_visit(state)
+        if all(sum(state.labels.get(s, (0, 0))) >= n for s, n in budget.items()):
+            raise _BudgetReached
+
+    try:
+        train(session, device, max_visits=max_visits, strategy=strategy, on_visit=visit)
+    except _BudgetReached:
+        pass
+    trim_to_budget(session.store, device, budget)
+    return visits
+
+
+def trim_to_budget(store: DeviceStore, device: str, budget: dict[str, int]) -> None:
+    """Delete each skill's newest examples beyond its budget."""
+    for skill, n in budget.items():
+        extra = store.examples(device, skill)[n:]
+        if extra:
+            store.delete_examples(e.id for e in extra)

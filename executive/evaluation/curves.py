@@ -1,0 +1,65 @@
+"""Learning curves: balanced accuracy on a held-out labelled set vs the number of labels.
+
+The curve of a learner refits its SVM on the first n examples it labelled (in the order it
+labelled them) for growing n; balanced accuracy, because "always fail" scores a high plain
+accuracy on devices where most candidates fail.
+"""
+from __future__ import annotations
+
+import numpy as np
+from sklearn.metrics import balanced_accuracy_score
+
+from learning.svm import BalancedSVM
+
+__all__ = ["learning_curve", "labels_to_reach", "label_ratio"]
+
+
+def _steps(total: int, points: int = 12) -> list[int]:
+    grid = np.unique(np.linspace(2, total, min(points, max(1, total - 1))).round().astype(int))
+    return [int(n) for n in grid if n >= 2]
+
+
+def learning_curve(store, device: str, skill: str, heldout, *, points: int = 12
+                   ) -> list[tuple[int, float]]:
+    """(labels, balanced accuracy on ``heldout``) for growing prefixes of the stored examples
+    (runtime examples excluded); 0.5 (chance) while a prefix lacks one of the classes."""
+    examples = [e for e in store.examples(device, skill) if e.origin != "runtime"]
+    if not examples or len(np.unique(heldout.labels)) < 2:
+        return []
+    record = store.skill_record(device, skill)
+    basis = record.basis if record is not None else None
+    hyper = dict(record.hyperparams) if record is not None else {}
+    X = np.stack([e.features for e in examples])
+    y = np.array([int(e.label) for e in examples])
+    Xh = heldout.raw
+    if basis is not None:
+        X, Xh = basis.transform(X), basis.transform(Xh)
+    curve = []
+    for n in _steps(len(examples), points):
+        if len(np.unique(y[:n])) < 2:
+            curve.append((n, 0.5))
+            continue
+        svm = BalancedSVM(**hyper).fit(X[:n], y[:n])
+        curve.append((n, float(balanced_accuracy_score(heldout.labels.astype(int),
+                                                       svm.predict(Xh)))))
+    return curve
+
+
+def labels_to_reach(curve, target: float) -> int | None:
+    """Fewest labels at which ``curve`` reaches ``target`` accuracy (None: never)."""
+    for n, acc in curve:
+        if acc >= target - 1e-9:
+            return n
+    return None
+
+
+def label_ratio(active, random) -> dict:
+    """Labels the random learner needs for the active learner's accuracy, over the labels the
+    active learner needed: the target is the lower of the two final accuracies, so both curves
+    reach it. A ratio > 1 means active learning needs fewer labels."""
+    if not active or not random:
+        return {"target": None, "active": None, "random": None, "ratio": None}
+    target = min(active[-1][1], random[-1][1])
+    n_active, n_random = labels_to_reach(active, target), labels_to_reach(random, target)
+    ratio = (n_random / n_active) if n_active and n_random else None
+    return {"target": target, "active": n_active, "random": n_random, "ratio": ratio}

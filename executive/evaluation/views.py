@@ -1,0 +1,107 @@
+"""Fresh views of a device and candidates labelled by executing the skill there.
+
+Labelling by execution is what the evaluation (held-out sets, overlays) and the offline tuning
+tool may do; practice never does it. Each label resets the device to the skill's start state.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from executive.evaluation.worldops import drive, finish, start_state
+from executive.nodes.perceive import map_to_base
+
+__all__ = ["View", "look", "label_by_execution", "heldout_set", "LabelledSet"]
+
+
+@dataclass
+class View:
+    """One capture of a device with candidates and their raw patch features."""
+
+    frame: Any
+    cloud: Any
+    reference: np.ndarray
+    indices: np.ndarray
+    raw: np.ndarray
+
+    @property
+    def points(self) -> np.ndarray:
+        return self.cloud.points[self.indices]
+
+    @property
+    def pixels(self) -> np.ndarray:
+        return self.cloud.pixels[self.indices]
+
+
+@dataclass
+class LabelledSet:
+    """Raw features and execution labels of candidates from several views."""
+
+    raw: np.ndarray
+    labels: np.ndarray
+    view_of: np.ndarray
+
+    @property
+    def positives(self) -> int:
+        return int(self.labels.sum())
+
+
+def look(session, device: str, skill: str, count: int, rng: np.random.Generator,
+         sigma=None) -> View:
+    """Stow the tool, look at the device's hint, capture, sample ``count`` candidates with the
+    skill's search prior (as practice does) and compute their features."""
+    from perception.candidates import sample_candidates
+    from perception.cloud import RegisteredCloud
+    robot = session.robot
+    info = session.store.device(device)
+    reference = map_to_base(info.hint, robot.estimated_pose())
+    finish(robot.move_tool_home())
+    finish(robot.look_at(reference))
+    frame = robot.capture()
+    cloud = RegisteredCloud.from_frame(frame)
+    sigma = sigma if sigma is not None else session.registry.get(skill).search_sigma
+    indices = np.asarray(sample_candidates(cloud, reference, sigma, count, rng))
+    raw = np.asarray(session.settings.features.compute(frame.rgb, cloud.pixels[indices]))
+    return View(frame, cloud, reference, indices, raw)
+
+
+def new_view(session, device: str, pose_index: int, seed: int) -> None:
+    """Drive to a practice pose and back to the parking pose (a view with navigation error)."""
+    info = session.store.device(device)
+    session.world.navigation_rng = np.random.default_rng(seed)
+    drive(session.robot, info.practice_poses[pose_index])
+    drive(session.robot, info.parking_pose)
+
+
+def label_by_execution(session, device: str, skill: str, points: np.ndarray, *, kind: str,
+                       pair) -> np.ndarray:
+    """Execute ``skill`` at each point from the device's start state; the skill's own verdicts."""
+    runner = session.registry.create(skill)
+    zone = getattr(session.home.devices.get(device), "safe_zone", None)
+    labels = []
+    for point in points:
+        session.world.set_device_state(device, **start_state(kind, pair, skill))
+        outcome = finish(runner.execute(session.robot, np.asarray(point, float), safe_zone=zone))
+        labels.append(bool(outcome.success))
+    return np.asarray(labels, bool)
+
+
+def heldout_set(session, device: str, skill: str, *, views: int, per_view: int, seed: int,
+                kind: str, pair) -> LabelledSet:
+    """``views`` fresh views × ``per_view`` candidates, each labelled by executing the skill."""
+    from executive.evaluation.config import derive_seed
+    info = session.store.device(device)
+    raws, labels, view_of = [], [], []
+    for v in range(views):
+        s = derive_seed(seed, "heldout", device, skill, v)
+        rng = np.random.default_rng(s)
+        new_view(session, device, int(rng.integers(len(info.practice_poses))), s)
+        session.world.set_device_state(device, **start_state(kind, pair, skill))
+        view = look(session, device, skill, per_view, rng)
+        raws.append(view.raw)
+        labels.append(label_by_execution(session, device, skill, view.points, kind=kind,
+                                         pair=pair))
+        view_of.append(np.full(len(view.indices), v))
+    return LabelledSet(np.concatenate(raws), np.concatenate(labels), np.concatenate(view_of))

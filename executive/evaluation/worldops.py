@@ -1,0 +1,77 @@
+"""Evaluation-only handles on the simulated world: device start states, driving, a miscalibrated
+arm. Ground truth is read and written here, never by a skill."""
+from __future__ import annotations
+
+from typing import Any, Generator
+
+import numpy as np
+
+from learning.errors import RobotError
+from skills.robot import MotionResult, Pose2D
+
+__all__ = ["finish", "drive", "start_state", "goal_reached", "MiscalibratedRobot"]
+
+DRAWER_OPENED = 0.20     # metres: where a drawer.close trial starts (a successful pull's reach)
+
+
+def finish(motion: Generator) -> Any:
+    """Run a robot motion or a skill generator to its end; its return value."""
+    try:
+        while True:
+            next(motion)
+    except StopIteration as stop:
+        return stop.value
+
+
+def drive(robot, pose) -> None:
+    """Drive the base to ``pose`` (a Pose2D or (x, y, θ)); RobotError when it cannot."""
+    pose = pose if isinstance(pose, Pose2D) else Pose2D(*map(float, pose))
+    result = finish(robot.navigate_to(pose))
+    if isinstance(result, MotionResult) and not result.reached:
+        raise RobotError(f"evaluation: navigation to ({pose.x:.2f}, {pose.y:.2f}) failed: "
+                         f"{result.reason}")
+
+
+def _is_first(pair: tuple[str, str], skill: str) -> bool:
+    return skill == pair[0]
+
+
+def start_state(kind: str, pair: tuple[str, str], skill: str) -> dict[str, Any]:
+    """The device state a skill starts from: the first skill of the pair (on / up / open)
+    starts from off / closed, its complement from on / open."""
+    first = _is_first(pair, skill)
+    if kind == "drawer":
+        return {"open": 0.0 if first else DRAWER_OPENED}
+    return {"on": not first}
+
+
+def goal_reached(kind: str, pair: tuple[str, str], skill: str, truth: dict) -> bool:
+    """Whether the device's true state is the one the skill should produce."""
+    first = _is_first(pair, skill)
+    if kind == "drawer":
+        opened = float(truth.get("open", 0.0))
+        return opened > 0.08 if first else opened < 0.03
+    return bool(truth.get("on")) == first
+
+
+class MiscalibratedRobot:
+    """The robot with an arm whose calibration drifted: every tool target lands ``offset``
+    (base frame, metres) away from where it is commanded, and the tool position reads as the
+    robot believes it to be. Everything else is the wrapped robot's."""
+
+    def __init__(self, robot, offset):
+        self._robot = robot
+        self.offset = np.asarray(offset, float).reshape(3)
+
+    def move_tool(self, target, *, speed: float = 0.1, stop_on_contact: bool = False):
+        return self._robot.move_tool(np.asarray(target, float) + self.offset, speed=speed,
+                                     stop_on_contact=stop_on_contact)
+
+    def tool_position(self) -> np.ndarray:
+        return np.asarray(self._robot.tool_position(), float) - self.offset
+
+    def reachable(self, point) -> bool:
+        return self._robot.reachable(np.asarray(point, float) + self.offset)
+
+    def __getattr__(self, name: str):
+        return getattr(self._robot, name)

@@ -1,0 +1,66 @@
+"""The built-in skills in the simulated home (``worlds.SimWorld``, small images).
+
+From each tour stop's parking pose in ``aware_home``, every skill of the stop's pair succeeds at
+a good point on its device and fails at a bad one, as the ground truth confirms.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from _bench_scene import really_changed, run_skill
+from skills.builtin.drawer import DrawerClose, DrawerOpen
+from skills.builtin.light_switch import LightSwitchDown, LightSwitchUp
+from skills.builtin.rocker import RockerOff, RockerOn
+
+CM = 0.01
+SKILLS = {s.name: s for s in (LightSwitchUp(), LightSwitchDown(), RockerOn(), RockerOff(),
+                              DrawerOpen(), DrawerClose())}
+START = {"light_switch.up": {"on": False}, "light_switch.down": {"on": True},
+         "rocker.on": {"on": False}, "rocker.off": {"on": True},
+         "drawer.open": {"open": 0.0}, "drawer.close": {"open": 0.22}}
+GOOD = {"light_switch.up": (0, -2.5 * CM), "light_switch.down": (0, 2.5 * CM),
+        "rocker.on": (0, 2.2 * CM), "rocker.off": (0, -2.2 * CM),
+        "drawer.open": (0, 0), "drawer.close": (3 * CM, 3 * CM)}
+BAD = {"light_switch.up": (0, 1.5 * CM), "light_switch.down": (0, -1.5 * CM),
+       "rocker.on": (0, -2.2 * CM), "rocker.off": (0, 2.2 * CM),
+       "drawer.open": (0, 4 * CM), "drawer.close": (0, 0)}   # close: the drawer is shut
+
+
+@pytest.fixture(scope="module")
+def world():
+    from worlds.sim import SimWorld
+    sim = SimWorld("aware_home", seed=4, image_size=(80, 60))
+    yield sim
+    sim.close()
+
+
+def _point(world, stop, name, y, z):
+    """A point on the device's face (on the open front for a drawer), in the true base frame."""
+    spec = world.home.devices[stop.device]
+    x = world.ground_truth(stop.device).get("open", 0.0)
+    T_base_map = np.linalg.inv(world.true_pose().matrix())
+    return (T_base_map @ spec.T_map_device @ np.array([x, y, z, 1.0]))[:3]
+
+
+def _stops():
+    from worlds.home import load_home
+    return [(stop.device, name) for stop in load_home("aware_home").tour for name in stop.skills]
+
+
+@pytest.mark.parametrize("device, name", _stops())
+def test_skill_works_in_the_simulated_home(world, device, name):
+    """Good point: the device changes and the skill says so; bad point: neither."""
+    stop = next(s for s in world.home.tour if s.device == device)
+    world.place_robot(stop.parking_pose)
+    for where, expected in ((GOOD[name], True), (BAD[name], False)):
+        start = dict(START[name])
+        if name == "drawer.close" and not expected:
+            start = {"open": 0.0}
+        world.set_device_state(device, **start)
+        before = world.ground_truth(device)
+        outcome, ticks = run_skill(world.robot, SKILLS[name], _point(world, stop, name, *where))
+        changed = really_changed(name, before, world.ground_truth(device))
+        assert changed is expected, f"{name} at {where}: device changed={changed}"
+        assert outcome.success is expected, outcome.reason
+        assert ticks <= SKILLS[name].max_ticks
