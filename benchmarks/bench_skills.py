@@ -58,6 +58,7 @@ def probe(world, stop, name: str, grid: int):
     for z in zs[::-1]:
         cells = []
         for y in ys:
+            world.place_robot(stop.parking_pose)   # stow the tool before the drawer jumps
             world.set_device_state(stop.device, **START[name])
             before = world.ground_truth(stop.device)
             x = before.get("open", 0.0) if abs(y) <= spec.size[0] / 2 and \

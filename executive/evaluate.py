@@ -39,6 +39,8 @@ def build_parser():
                    help="camera image size (default 640x480; patch windows scale with it)")
     p.add_argument("--candidates", type=int, default=None, metavar="N",
                    help="candidates per capture, practice and runtime (default 3000 / 1500)")
+    p.add_argument("--runtime-candidates", type=int, default=None, metavar="N",
+                   help="candidates per capture at execution (default: as --candidates)")
     p.add_argument("--max-visits", type=int, default=100, help="practice visits per device")
     p.add_argument("--labels-per-visit", type=int, default=6)
     p.add_argument("--heldout", default="2x30", metavar="VIEWSxN",
@@ -75,6 +77,8 @@ def config_from_args(args):
                      baselines=names, pictures=not args.no_pictures)
     if args.candidates:
         cfg.candidates_practice = cfg.candidates_runtime = args.candidates
+    if args.runtime_candidates:
+        cfg.candidates_runtime = args.runtime_candidates
     return cfg
 
 

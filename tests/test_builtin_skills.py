@@ -78,7 +78,7 @@ def test_closing_a_skill_mid_run_stops_the_arm_and_opens_the_gripper(benches):
 
 
 @pytest.mark.parametrize("name, offset", [("light_switch.up", 0.05), ("light_switch.down", -0.05),
-                                          ("rocker.on", -0.05), ("rocker.off", 0.05)])
+                                          ("rocker.on", -0.04), ("rocker.off", 0.04)])
 def test_switches_hand_on_the_point_shifted_vertically(benches, name, offset):
     """A switch skill's next_point is its point moved up or down by the declared offset."""
     world = benches[KIND[name]]

@@ -5,7 +5,8 @@ The executions run on the test bench (``_bench_scene``: one device, real 80×60 
 default execution noise) like a training session: the device's state decides which skill of the
 pair runs; half the points are drawn near the region where the skill works, half broadly around
 the device; after most verified successes (70 %) the complement runs once at the returned
-``next_point`` (the reset), after the others at a random point. Run with ``-s`` to see the confusion matrices and reset rates.
+``next_point`` (the reset), after the others at a random point. Run with ``-s`` to see the
+confusion matrices and reset rates.
 """
 from __future__ import annotations
 
@@ -26,7 +27,7 @@ PAIRS = {  # kind: (B, B*, where each works best (device y, z), broad σ (y, z))
     "rocker": (RockerOn(), RockerOff(), {"rocker.on": (0.0, 0.022), "rocker.off": (0.0, -0.022)},
                (0.03, 0.04)),
     "drawer": (DrawerOpen(), DrawerClose(), {"drawer.open": (0.0, 0.0), "drawer.close": (0.0, 0.0)},
-               (0.15, 0.08)),
+               (0.22, 0.12)),
 }
 
 
@@ -84,7 +85,8 @@ def _session(kind, seed):
 def _report(kind, confusion, resets) -> str:
     lines = [f"{kind}: {EXECUTIONS} executions, rows = ground truth, columns = verification"]
     for name, m in confusion.items():
-        lines.append(f"  {name:18s} changed:   verified ok {m[0, 0]:4d}  verified fail {m[0, 1]:4d}")
+        lines.append(f"  {name:18s} changed:   verified ok {m[0, 0]:4d}  "
+                     f"verified fail {m[0, 1]:4d}")
         lines.append(f"  {'':18s} unchanged: verified ok {m[1, 0]:4d}  verified fail {m[1, 1]:4d}")
     total = sum(confusion.values())
     lines.append(f"  agreement {np.trace(total) / total.sum():.1%}")

@@ -52,11 +52,11 @@ def _stops():
 def test_skill_works_in_the_simulated_home(world, device, name):
     """Good point: the device changes and the skill says so; bad point: neither."""
     stop = next(s for s in world.home.tour if s.device == device)
-    world.place_robot(stop.parking_pose)
     for where, expected in ((GOOD[name], True), (BAD[name], False)):
         start = dict(START[name])
         if name == "drawer.close" and not expected:
             start = {"open": 0.0}
+        world.place_robot(stop.parking_pose)     # stow the tool before the device jumps
         world.set_device_state(device, **start)
         before = world.ground_truth(device)
         outcome, ticks = run_skill(world.robot, SKILLS[name], _point(world, stop, name, *where))

@@ -12,7 +12,7 @@ and go through the *true* base pose. Each motion adds a few millimetres of execu
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Sequence
+from typing import Callable
 
 import numpy as np
 import pybullet as p

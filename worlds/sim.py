@@ -124,8 +124,12 @@ class SimWorld:
         return state
 
     def set_device_state(self, name: str, **state: Any) -> None:
-        """Put a device into a known state (tests and evaluation only)."""
-        self._device(name).set_state(**state)
+        """Put a device into a known state (tests and evaluation only).
+
+        The tool is parked first: a drawer teleported onto it would be flung open."""
+        device = self._device(name)
+        self.arm.on_base_moved()
+        device.set_state(**state)
 
     def lights_on(self) -> dict[str, bool]:
         """Which rooms' ceiling lights are on (a room is lit when any of its switches is on)."""

@@ -40,7 +40,10 @@ def copy_tour(source: DeviceStore, device: str, path: str | Path) -> DeviceStore
 def train_to_budget(session, device: str, budget: dict[str, int], strategy: str, *,
                     max_visits: int, on_visit=None) -> int:
     """Practise with ``strategy`` until every skill holds at least its ``budget`` of labels
-    (or ``max_visits``); then trim each skill to exactly its budget. Returns the visits made."""
+    (or ``max_visits``); then trim each skill to exactly its budget. Returns the visits made.
+
+    These strategies never converge, so a skill that has its labels is marked converged at
+    every practice pose: the round-robin then practises only the skills still short."""
     from executive.api import train
     visits = 0
 
@@ -49,8 +52,13 @@ def train_to_budget(session, device: str, budget: dict[str, int], strategy: str,
         visits += 1
         if on_visit is not None:
             on_visit(state)
-        if all(sum(state.labels.get(s, (0, 0))) >= n for s, n in budget.items()):
+        done = [s for s, n in budget.items() if sum(state.labels.get(s, (0, 0))) >= n]
+        if len(done) == len(budget):
             raise _BudgetReached
+        for skill in done:                  # practise only the skills still short of labels
+            if not all(state.converged.get(skill, (False,))):
+                for pose in range(len(state.converged.get(skill, ()))):
+                    session.store.set_pose_converged(device, skill, pose, True)
 
     try:
         train(session, device, max_visits=max_visits, strategy=strategy, on_visit=visit)

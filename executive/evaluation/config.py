@@ -26,7 +26,8 @@ class EvalConfig:
 
     ``trials``: test trials per skill (None: the paper's 10, and 5 for the HRL rocker);
     ``max_tries``: executions per trial at most; ``max_visits``: practice visits at most per
-    device; ``heldout_views`` × ``heldout_candidates``: the labelled held-out set of each skill
+    device; ``tour_attempts``: home-tour attempts before giving up (the executive's default 30
+    is too few for drawer.close, which rarely fails near the handed-over point); ``heldout_views`` × ``heldout_candidates``: the labelled held-out set of each skill
     (labelled by executing the skill); ``adapt_trials``: trials of the lifelong-adaptation run
     per condition (0 skips it); ``calibration_offset``: the arm's calibration error it applies
     (base frame, metres); ``baselines``: which of 'open_loop', 'random', 'closest' to run;
@@ -40,6 +41,7 @@ class EvalConfig:
     trials: int | None = None
     max_tries: int = 5
     max_visits: int = 100
+    tour_attempts: int = 200
     labels_per_visit: int = 6
     heldout_views: int = 2
     heldout_candidates: int = 30

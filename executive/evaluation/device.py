@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from executive.evaluation.config import EvalConfig, derive_seed
+from learning.errors import RobotError
 
 __all__ = ["evaluate_device", "make_settings", "result_path"]
 
@@ -135,7 +136,12 @@ def evaluate_device(home_name: str, device: str, cfg_dict: dict, out: str) -> di
         result.update(kind=kind, pair=list(pair), store=str(active_path))
         t = time.perf_counter()
         log("home tour")
-        tour(session, device)
+        try:
+            tour(session, device, max_attempts=cfg.tour_attempts)
+        except RobotError as exc:        # reported, and the other devices go on
+            log(f"NOT EVALUATED: {exc}")
+            result["error"] = str(exc)
+            return _save(result, out, home_name, device, log)
         result["timing"]["tour_s"] = time.perf_counter() - t
         t = time.perf_counter()
         visits = []
@@ -205,7 +211,7 @@ def evaluate_device(home_name: str, device: str, cfg_dict: dict, out: str) -> di
             try:
                 bvisits = baselines.train_to_budget(
                     bsession, device, budget, strategy,
-                    max_visits=max(20, 4 * len(visits)),
+                    max_visits=max(30, 6 * len(visits)),
                     on_visit=lambda st, s=strategy: log(
                         f"{s} practice: " + "  ".join(f"{k} {p}+/{n}-" for k, (n, p)
                                                        in st.labels.items())))
@@ -251,6 +257,10 @@ def evaluate_device(home_name: str, device: str, cfg_dict: dict, out: str) -> di
                 result.setdefault("curve_pictures", {})[s] = f"pictures/{name}"
     finally:
         session.close()
+    return _save(result, out, home_name, device, log)
+
+
+def _save(result: dict, out: Path, home_name: str, device: str, log: _Log) -> dict:
     result["timing"]["total_s"] = log.elapsed()
     path = result_path(out, home_name, device)
     path.parent.mkdir(parents=True, exist_ok=True)

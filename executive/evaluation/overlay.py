@@ -23,8 +23,8 @@ def classify_view(view, model, basis) -> tuple[np.ndarray, int | None, str]:
 
 def _crop(pixels: np.ndarray, shape, margin: int = 12) -> tuple[int, int, int, int]:
     h, w = shape[:2]
-    u0, v0 = pixels.min(axis=0) - margin
-    u1, v1 = pixels.max(axis=0) + margin
+    u0, v0 = np.percentile(pixels, 10, axis=0) - margin    # the dense middle of the prior
+    u1, v1 = np.percentile(pixels, 90, axis=0) + margin
     side = int(max(u1 - u0, v1 - v0, 24))
     cu, cv = (u0 + u1) / 2, (v0 + v1) / 2
     u0, v0 = int(max(0, cu - side / 2)), int(max(0, cv - side / 2))

@@ -39,5 +39,25 @@ def evaluate(cfg: EvalConfig, out: str | Path, homes, *, device: str | None = No
     if jobs == 1 and backend is None:
         return [evaluate_device(h, d, cfg.to_dict(), str(out)) for h, d in tasks]
     from joblib import Parallel, delayed
+    _register_cluster_backend(backend)
     return list(Parallel(n_jobs=jobs, backend=backend)(
         delayed(evaluate_device)(h, d, cfg.to_dict(), str(out)) for h, d in tasks))
+
+
+def _register_cluster_backend(backend: str | None) -> None:
+    """Ray's joblib backend must be registered before use; Dask's needs a client (the
+    scheduler in ``$DASK_SCHEDULER_ADDRESS``, else a local cluster)."""
+    import os
+    from learning.errors import ConfigError
+    try:
+        if backend == "ray":
+            from ray.util.joblib import register_ray
+            register_ray()
+        elif backend == "dask":
+            from dask.distributed import Client, get_client
+            try:
+                get_client()
+            except ValueError:
+                Client(os.environ.get("DASK_SCHEDULER_ADDRESS"))
+    except ImportError as exc:
+        raise ConfigError(f"joblib backend '{backend}' needs its package: {exc}") from None

@@ -5,7 +5,7 @@ import json
 from pathlib import Path
 
 from executive.evaluation.config import PAPER
-from executive.evaluation.tables import summarise, table1_rows, tries_histogram
+from executive.evaluation.tables import evaluated, summarise, table1_rows, tries_histogram
 
 __all__ = ["write_report", "load_results", "five_lines"]
 
@@ -48,9 +48,9 @@ def _table2(results, max_tries: int) -> list[str]:
                      f" | {h['failed']} | {_pct(m['first_try'], m['trials'])} | "
                      f"{_pct(m['within_two'], m['trials'])} | "
                      f"{m['verdict_vs_truth_disagreements']} |")
-    lines.append(f"| **paper** | {PAPER['trials']} | {PAPER['first_try']} | "
-                 f"{PAPER['within_two'] - PAPER['first_try']} | " + " | ".join("0" for _ in
-                                                                              cols[2:]) +
+    paper_tries = [PAPER["first_try"], PAPER["within_two"] - PAPER["first_try"]]
+    paper_tries = (paper_tries + [0] * len(cols))[:len(cols)]
+    lines.append(f"| **paper** | {PAPER['trials']} | " + " | ".join(map(str, paper_tries)) +
                  f" | 0 | {_pct(PAPER['first_try'], PAPER['trials'])} | "
                  f"{_pct(PAPER['within_two'], PAPER['trials'])} | |")
     lines += ["", "Per skill (active learner):", "",
@@ -112,9 +112,12 @@ def five_lines(summary: dict) -> list[str]:
     loop = m.get("open loop (tour)") or m.get("open loop (hint)")
     rnd = m.get("random")
     ratio = summary.get("label_ratio_median")
+    missing = summary.get("not_evaluated") or []
+    note = (f" ({len(missing)} device(s) not evaluated: "
+            f"{', '.join(f['device'] for f in missing)})") if missing else ""
     return [
         f"examples to converge per skill: median {summary['median_examples']}, max "
-        f"{summary['max_examples']} over {summary['skills']} skills (paper: 77 / 145)",
+        f"{summary['max_examples']} over {summary['skills']} skills (paper: 77 / 145){note}",
         f"first-try success: {_pct(active['first_try'], active['trials'])} (paper: 100/110 = "
         f"90.9 %)",
         f"success within two tries: {_pct(active['within_two'], active['trials'])} "
@@ -133,6 +136,8 @@ def write_report(out: str | Path, results: list[dict] | None = None, *, command:
     out = Path(out)
     results = results if results is not None else load_results(out)
     summary = summarise(results)
+    failed = summary["not_evaluated"]
+    results = evaluated(results)
     max_tries = max((r["config"]["max_tries"] for r in results), default=5)
     hist = {m: tries_histogram([t for r in results for t in r["trials"].get(m, [])], max_tries)
             for m in summary["methods"]}
@@ -152,7 +157,9 @@ def write_report(out: str | Path, results: list[dict] | None = None, *, command:
               "every method), drives to the device and operates it; the data a trial recorded "
               "is discarded before the next. 'verdict ≠ true state' counts trials where the "
               "skill's own verification disagreed with the simulator's ground truth.", "",
-              "## Five-line summary", ""] + [f"- {l}" for l in five_lines(summary)] + [
+              "## Five-line summary", ""] + [f"- {l}" for l in five_lines(summary)] + (
+              ["", "## Not evaluated", ""] + [f"- **{f['home']} / {f['device']}**: {f['error']}"
+                                              for f in failed] if failed else []) + [
               "", "## Table 1 — examples to converge", ""] + _table1(results) + [
               "", "## Table 2 — test trials by the try that succeeded", ""] + \
         _table2(results, max_tries) + [

@@ -6,15 +6,20 @@ import statistics
 
 from executive.evaluation.config import PAPER
 
-__all__ = ["table1_rows", "tries_histogram", "summarise", "METHOD_ORDER"]
+__all__ = ["evaluated", "table1_rows", "tries_histogram", "summarise", "METHOD_ORDER"]
 
 METHOD_ORDER = ("active", "closest", "random", "open loop (tour)", "open loop (hint)")
+
+
+def evaluated(results: list[dict]) -> list[dict]:
+    """The results of devices that could be evaluated (their home tour succeeded)."""
+    return [r for r in results if not r.get("error")]
 
 
 def table1_rows(results: list[dict]) -> list[dict]:
     """One row per (device, skill): positives, negatives, total examples after training."""
     rows = []
-    for r in results:
+    for r in evaluated(results):
         for skill in r["pair"]:
             c = r["table1"][skill]
             rows.append({"home": r["home"], "device": r["device"], "skill": skill, **c,
@@ -33,7 +38,7 @@ def tries_histogram(runs: list[dict], max_tries: int) -> dict[str, int]:
 
 def _method_runs(results: list[dict]) -> dict[str, list[dict]]:
     methods: dict[str, list[dict]] = {}
-    for r in results:
+    for r in evaluated(results):
         for method, runs in r.get("trials", {}).items():
             methods.setdefault(method, []).extend(runs)
     return {m: methods[m] for m in METHOD_ORDER if m in methods} | \
@@ -42,6 +47,9 @@ def _method_runs(results: list[dict]) -> dict[str, list[dict]]:
 
 def summarise(results: list[dict]) -> dict:
     """The headline numbers (also what BENCHMARKS.md and the demo print)."""
+    failed = [{"home": r["home"], "device": r["device"], "error": r["error"]}
+              for r in results if r.get("error")]
+    results = evaluated(results)
     rows = table1_rows(results)
     totals = [row["total"] for row in rows]
     methods = _method_runs(results)
@@ -70,5 +78,6 @@ def summarise(results: list[dict]) -> dict:
                         "no_learning": r["adaptation"]["no_learning"]["recovered_after"],
                         "trials": len(r["adaptation"]["learning"]["runs"])}
                        for r in results if r.get("adaptation")] if adapt else [],
+        "not_evaluated": failed,
         "paper": PAPER,
     }

@@ -11,7 +11,7 @@ import numpy as np
 from skills.api import Sensed
 from skills.robot import Motion, MotionResult, Robot
 
-__all__ = ["TickBudget", "FORWARD", "UP", "watch", "relative_change", "go_to_start"]
+__all__ = ["TickBudget", "OutOfTicks", "FORWARD", "UP", "watch", "relative_change", "go_to_start"]
 
 FORWARD = np.array([1.0, 0.0, 0.0])   # base frame: away from the robot, towards the device
 UP = np.array([0.0, 0.0, 1.0])
@@ -72,10 +72,15 @@ def go_to_start(robot: Robot, budget: TickBudget, start: np.ndarray, *, speed: f
                 standoff_x: float) -> Generator[None, None, MotionResult]:
     """Move the tool to ``start`` without sweeping through the device.
 
-    The tool first goes to the start's height and side at no more than ``standoff_x`` in front
-    of the base (clear of anything that sticks out, such as an open drawer), then straight
-    forward to the start, stopping at contact (``contact=True``: something is in the way).
+    Like a gantry: the tool backs straight out to ``standoff_x`` in front of the base (clear of
+    anything that sticks out, such as an open drawer), crosses over to the start's height and
+    side there, then goes straight forward to the start, stopping at contact
+    (``contact=True``: something is in the way).
     """
+    here = robot.tool_position()
+    if here[0] > standoff_x:
+        yield from budget.run(robot.move_tool(np.array([standoff_x, here[1], here[2]]),
+                                              speed=speed))
     pre = np.array([min(start[0], standoff_x), start[1], start[2]])
     moved = yield from budget.run(robot.move_tool(pre, speed=speed))
     if not moved.reached:

@@ -26,7 +26,7 @@ _COMMON = (
           0.0, 0.15),
     Param("speed", float, 0.05, "speed of the reach (m/s)", 0.01, 0.3),
     Param("pull_speed", float, 0.12, "speed of the pull or push (m/s)", 0.02, 0.3),
-    Param("transit_speed", float, 0.3, "speed of moves through free space (m/s)", 0.05, 0.6),
+    Param("transit_speed", float, 0.5, "speed of moves through free space (m/s)", 0.05, 0.6),
     Param("standoff_x", float, 0.30, "moves to the start pose come in at no more than this "
           "distance in front of the base, clear of open drawers (m)", 0.0, 1.0),
     Param("min_travel", float, 0.10, "travel while holding / in contact that counts as "

@@ -5,17 +5,22 @@ fingertip touches, slide along the surface (up or down) until an acceleration sp
 maximum travel, move back, return to the start. Success is the room light changing: the mean
 image brightness after must differ from before by more than a threshold (relative change), in
 the right direction.
+
+``next_point`` is the point shifted vertically by ``next_offset``. The paper used ±8 cm for its
+switches and slide; the default here (5 cm) carries a point from the middle of the slide-up band
+(1–4 cm below the pivot) to the middle of the slide-down band above it.
 """
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import ClassVar, Generator
 
 import numpy as np
 
 from skills.api import Outcome, Sensed, Skill, SkillRun, sense
-from skills.builtin._motion import FORWARD, UP, OutOfTicks, TickBudget, go_to_start, relative_change, watch
+from skills.builtin._motion import (FORWARD, UP, OutOfTicks, TickBudget, go_to_start,
+                                    relative_change, watch)
 from skills.params import Param
-from skills.robot import Robot
+from skills.robot import MotionResult, Robot
 
 __all__ = ["LightSwitchUp", "LightSwitchDown"]
 
@@ -29,10 +34,11 @@ _PARAMETERS = (
     Param("slide_distance", float, 0.03, "maximum travel of the slide along the surface (m)",
           0.005, 0.12),
     Param("speed", float, 0.05, "speed of the reach and the slide (m/s)", 0.01, 0.3),
-    Param("transit_speed", float, 0.3, "speed of moves through free space (m/s)", 0.05, 0.6),
+    Param("transit_speed", float, 0.5, "speed of moves through free space (m/s)", 0.05, 0.6),
     Param("standoff_x", float, 0.30, "moves to the start pose come in at no more than this "
           "distance in front of the base, clear of open drawers (m)", 0.0, 1.0),
-    Param("spike", float, 4.0, "tool acceleration that ends the slide (m/s²)", 0.1, 100.0),
+    Param("spike", float, 1.5, "tool acceleration that ends the slide (m/s²), as when the "
+          "flipped lever hits its end stop", 0.1, 100.0),
     Param("brightness_threshold", float, 0.10, "smallest relative change of mean image "
           "brightness that counts as the light changing", 0.005, 2.0),
     Param("next_offset", float, 0.05, "vertical offset of the complement's next_point (m)",
@@ -78,7 +84,7 @@ class _LightSwitch(Skill):
         return Outcome(ok, next_point, f"{contact_note}brightness changed by {change:+.1%} "
                                        f"({'light switched' if ok else 'no light change'})")
 
-    def _slide(self, robot: Robot, budget: TickBudget) -> SkillRun:
+    def _slide(self, robot: Robot, budget: TickBudget) -> Generator[None, None, MotionResult]:
         cfg = self.config
         here = robot.tool_position()
         target = here + cfg["press_depth"] * FORWARD + self.direction * cfg["slide_distance"] * UP

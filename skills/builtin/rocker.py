@@ -5,6 +5,10 @@ the point, reach until contact and press a little further — the contact force 
 when the point is far enough from its axis — then move back. Success is the room light changing:
 the image after must be brighter (on) or darker (off) than before by more than a threshold
 (relative change of the mean brightness, so that it does not depend on how bright the room is).
+
+``next_point`` is the point shifted vertically by ``next_offset``. The paper used ±5 cm for its
+rocker; the default here (4 cm) mirrors the middle of the simulated paddle's upper half (about
++2 cm) onto its lower half, which resets more reliably when a success came from the fuzzy middle.
 """
 from __future__ import annotations
 
@@ -27,12 +31,12 @@ _PARAMETERS = (
     Param("press_depth", float, 0.015, "how far past the contact the finger presses (m)",
           0.0, 0.05),
     Param("speed", float, 0.05, "speed of the reach and the press (m/s)", 0.01, 0.3),
-    Param("transit_speed", float, 0.3, "speed of moves through free space (m/s)", 0.05, 0.6),
+    Param("transit_speed", float, 0.5, "speed of moves through free space (m/s)", 0.05, 0.6),
     Param("standoff_x", float, 0.30, "moves to the start pose come in at no more than this "
           "distance in front of the base, clear of open drawers (m)", 0.0, 1.0),
     Param("brightness_threshold", float, 0.10, "smallest relative change of mean image "
           "brightness that counts as the light changing", 0.005, 2.0),
-    Param("next_offset", float, 0.05, "vertical offset of the complement's next_point (m)",
+    Param("next_offset", float, 0.04, "vertical offset of the complement's next_point (m)",
           0.0, 0.2),
 )
 

@@ -1,8 +1,10 @@
 """A toggle light switch: a small bistable lever on a wall plate.
 
-The lever pivots about a horizontal axis just behind the plate's face (inside the switch body). A detent torque pushes it
-towards whichever end stop is nearer, so it rests up (on) or down (off) and flips only when a
-finger pushes it past the middle — which a sliding finger does only when it catches the lever.
+The lever pivots about a horizontal axis just behind the plate's face (inside the switch body).
+A detent torque pushes it towards whichever end stop is nearer, so it rests up (on) or down (off)
+and flips only when a finger pushes it past the middle — which a sliding finger does only when it
+catches the lever. (With the pivot at the face itself, a finger sliding along the plate would
+meet the lever's root right at the axis and stall there.)
 """
 from __future__ import annotations
 
