@@ -21,6 +21,9 @@ def node_path(node: py_trees.behaviour.Behaviour) -> str:
     return "/".join(reversed(names))
 
 
+_FINISHED = (py_trees.common.Status.SUCCESS.value, py_trees.common.Status.FAILURE.value)
+
+
 def _shape(node: py_trees.behaviour.Behaviour) -> str:
     """The feedback that makes a new trace line: while RUNNING, a message that only counts on
     ("driving (tick 93)") is not news."""
@@ -52,8 +55,14 @@ class Tracer:
             seen = (node.status.value, _shape(node))
             if self._last.get(id(node)) == seen:
                 continue
-            if node.status == py_trees.common.Status.INVALID and id(node) not in self._last:
-                continue
+            if node.status == py_trees.common.Status.INVALID:
+                last = self._last.get(id(node))
+                # a finished node being reset is not news (a halted RUNNING one is); forget
+                # its last status so that its next run is written again
+                if last is None or last[0] in _FINISHED:
+                    if last is not None:
+                        self._last[id(node)] = ("reset", "")
+                    continue
             self._last[id(node)] = seen
             self.emit({"time": round(now, 3), "tick": tick, "node": node_path(node),
                        "status": node.status.value, "message": node.feedback_message})

@@ -38,14 +38,17 @@ def copy_tour(source: DeviceStore, device: str, path: str | Path) -> DeviceStore
 
 
 def train_to_budget(session, device: str, budget: dict[str, int], strategy: str, *,
-                    max_visits: int, on_visit=None) -> int:
+                    max_visits: int, on_visit=None, stall_visits: int = 10) -> int:
     """Practise with ``strategy`` until every skill holds at least its ``budget`` of labels
     (or ``max_visits``); then trim each skill to exactly its budget. Returns the visits made.
 
     These strategies never converge, so a skill that has its labels is marked converged at
-    every practice pose: the round-robin then practises only the skills still short."""
+    every practice pose: the round-robin then practises only the skills still short. Training
+    also ends when the skills still short gained no label in ``stall_visits`` visits (a learner
+    that cannot make its skill succeed cannot reset the device for the complement)."""
     from executive.api import train
     visits = 0
+    progress = {"short": -1, "since": 0}
 
     def visit(state):
         nonlocal visits
@@ -54,6 +57,11 @@ def train_to_budget(session, device: str, budget: dict[str, int], strategy: str,
             on_visit(state)
         done = [s for s, n in budget.items() if sum(state.labels.get(s, (0, 0))) >= n]
         if len(done) == len(budget):
+            raise _BudgetReached
+        short = sum(sum(state.labels.get(s, (0, 0))) for s in budget if s not in done)
+        progress["since"] = 0 if short != progress["short"] else progress["since"] + 1
+        progress["short"] = short
+        if progress["since"] >= stall_visits:     # e.g. no success to reset the device with
             raise _BudgetReached
         for skill in done:                  # practise only the skills still short of labels
             if not all(state.converged.get(skill, (False,))):

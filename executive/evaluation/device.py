@@ -93,7 +93,9 @@ def _pictures(session, device, pair, kind, cfg, out: Path, seed: int) -> list[di
                 drive(session.robot, info.parking_pose)
             session.world.set_device_state(device, **start_state(kind, pair, skill))
             view = look(session, device, skill, cfg.overlay_candidates, rng)
-            decision, chosen, _ = classify_view(view, model, record.basis if record else None)
+            decision, chosen, _ = classify_view(view, model, record.basis if record else None,
+                                                getattr(session.settings, "mode_weighting",
+                                                        "none"))
             verdict = ""
             if chosen is not None:
                 ok = bool(label_by_execution(session, device, skill, view.points[[chosen]],

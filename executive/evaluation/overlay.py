@@ -9,15 +9,18 @@ import numpy as np
 __all__ = ["classify_view", "draw_overlay"]
 
 
-def classify_view(view, model, basis) -> tuple[np.ndarray, int | None, str]:
+def classify_view(view, model, basis, weighting: str = "decision"
+                  ) -> tuple[np.ndarray, int | None, str]:
     """Decision values of the view's candidates and the chosen candidate (KDE mode of the
-    positives, as execution chooses); ``model`` None gives zeros and no choice."""
+    positives, weighted as the executive's ``mode_weighting`` says, as execution chooses);
+    ``model`` None gives zeros and no choice."""
     from learning import choose_point
     if model is None:
         return np.zeros(len(view.indices)), None, "no classifier"
     X = basis.transform(view.raw) if basis is not None else view.raw
     decision = np.asarray(model.decision_function(X), float)
-    index, reason = choose_point(view.points, decision)
+    index, reason = choose_point(view.points, decision,
+                                 weights=None if weighting == "none" else weighting)
     return decision, int(index), reason
 
 

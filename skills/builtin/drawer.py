@@ -8,12 +8,14 @@ Both hand on the tool tip where the motion ended as ``next_point``.
 """
 from __future__ import annotations
 
-from typing import Generator
+from abc import abstractmethod
+from typing import ClassVar, Generator
 
 import numpy as np
 
 from skills.api import Outcome, Sensed, Skill, SkillRun, sense
-from skills.builtin._motion import FORWARD, OutOfTicks, TickBudget, go_to_start, watch
+from skills.builtin._motion import (FORWARD, STANDOFF_X, TRANSIT_SPEED, OutOfTicks, TickBudget,
+                                    go_to_start, watch)
 from skills.params import Param
 from skills.robot import MotionResult, Robot
 
@@ -26,16 +28,35 @@ _COMMON = (
           0.0, 0.15),
     Param("speed", float, 0.05, "speed of the reach (m/s)", 0.01, 0.3),
     Param("pull_speed", float, 0.12, "speed of the pull or push (m/s)", 0.02, 0.3),
-    Param("transit_speed", float, 0.5, "speed of moves through free space (m/s)", 0.05, 0.6),
-    Param("standoff_x", float, 0.30, "moves to the start pose come in at no more than this "
-          "distance in front of the base, clear of open drawers (m)", 0.0, 1.0),
+    TRANSIT_SPEED,
+    STANDOFF_X,
     Param("min_travel", float, 0.10, "travel while holding / in contact that counts as "
           "success (m)", 0.01, 0.3),
 )
 
 
 class _Drawer(Skill):
-    """What both drawer skills share: a guarded reach that ends in contact."""
+    """What both drawer skills share: set the gripper, a guarded reach that must end in contact,
+    then the skill's own motion (:meth:`_after_contact`), all within the tick budget."""
+
+    closed_for_reach: ClassVar[bool]      # the gripper's state during the reach
+    max_ticks = 900
+
+    def run(self, robot: Robot, point: np.ndarray) -> SkillRun:
+        budget = TickBudget(self.max_ticks)
+        point = np.asarray(point, float)
+        try:
+            yield from budget.run(robot.set_gripper(self.closed_for_reach))
+            reach = yield from self._reach(robot, budget, point)
+            if not reach.contact:
+                return Outcome(False, robot.tool_position(), f"no contact: {reach.reason}")
+            return (yield from self._after_contact(robot, budget))
+        except OutOfTicks as exc:
+            return Outcome(False, robot.tool_position(), f"gave up: {exc}")
+
+    @abstractmethod
+    def _after_contact(self, robot: Robot, budget: TickBudget) -> SkillRun:
+        """Pull or push from the contact; return the Outcome."""
 
     def _reach(self, robot: Robot, budget: TickBudget,
                point: np.ndarray) -> Generator[None, None, MotionResult]:
@@ -69,43 +90,35 @@ class DrawerOpen(_Drawer):
         Param("held_opening", float, 0.004, "a closed gripper wider than this holds something "
               "(m)", 0.0005, 0.03),
     )
-    max_ticks = 900
+    closed_for_reach = False
 
-    def run(self, robot: Robot, point: np.ndarray) -> SkillRun:
-        cfg, budget = self.config, TickBudget(self.max_ticks)
-        point = np.asarray(point, float)
-        try:
-            yield from budget.run(robot.set_gripper(False))
-            reach = yield from self._reach(robot, budget, point)
-            if not reach.contact:
-                return Outcome(False, robot.tool_position(), f"no contact: {reach.reason}")
-            here = robot.tool_position()
-            yield from budget.run(robot.move_tool(here - cfg["back_off"] * FORWARD,
-                                                  speed=cfg["speed"]))
-            yield from budget.run(robot.set_gripper(True))
-            before = sense(robot)
-            if before.gripper_opening <= cfg["held_opening"]:
-                return Outcome(False, robot.tool_position(),
-                               "grasp failed: the gripper closed on nothing")
-            held = {"travel": 0.0}
+    def _after_contact(self, robot: Robot, budget: TickBudget) -> SkillRun:
+        """Back off, grasp, and pull while watching the grip."""
+        cfg = self.config
+        here = robot.tool_position()
+        yield from budget.run(robot.move_tool(here - cfg["back_off"] * FORWARD,
+                                              speed=cfg["speed"]))
+        yield from budget.run(robot.set_gripper(True))
+        before = sense(robot)
+        if before.gripper_opening <= cfg["held_opening"]:
+            return Outcome(False, robot.tool_position(),
+                           "grasp failed: the gripper closed on nothing")
+        held = {"travel": 0.0}
 
-            def lost_grip(tick: int) -> str | None:
-                if robot.gripper_opening() <= cfg["held_opening"]:
-                    return "lost the handle"
-                held["travel"] = float(before.tool_position[0] - robot.tool_position()[0])
-                return None
+        def lost_grip(tick: int) -> str | None:
+            if robot.gripper_opening() <= cfg["held_opening"]:
+                return "lost the handle"
+            held["travel"] = float(before.tool_position[0] - robot.tool_position()[0])
+            return None
 
-            target = before.tool_position - cfg["pull_distance"] * FORWARD
-            yield from watch(robot.move_tool(target, speed=cfg["pull_speed"]), budget,
-                             lost_grip)
-            after = sense(robot, held_travel=held["travel"])
-            next_point = after.tool_position
-            yield from budget.run(robot.set_gripper(False))
-            clear = robot.tool_position() - 0.05 * FORWARD
-            if robot.reachable(clear):
-                yield from budget.run(robot.move_tool(clear, speed=cfg["transit_speed"]))
-        except OutOfTicks as exc:
-            return Outcome(False, robot.tool_position(), f"gave up: {exc}")
+        target = before.tool_position - cfg["pull_distance"] * FORWARD
+        yield from watch(robot.move_tool(target, speed=cfg["pull_speed"]), budget, lost_grip)
+        after = sense(robot, held_travel=held["travel"])
+        next_point = after.tool_position
+        yield from budget.run(robot.set_gripper(False))
+        clear = robot.tool_position() - 0.05 * FORWARD
+        if robot.reachable(clear):
+            yield from budget.run(robot.move_tool(clear, speed=cfg["transit_speed"]))
         ok = self.verify(before, after)
         return Outcome(ok, next_point, f"pulled {after.values['held_travel'] * 100:.1f} cm "
                                        f"while holding")
@@ -130,41 +143,34 @@ class DrawerClose(_Drawer):
         Param("contact_gap", float, 0.1, "contact may drop out this long and still count as "
               "staying in contact (s)", 0.0, 1.0),
     )
-    max_ticks = 900
+    closed_for_reach = True
 
-    def run(self, robot: Robot, point: np.ndarray) -> SkillRun:
-        cfg, budget = self.config, TickBudget(self.max_ticks)
-        point = np.asarray(point, float)
-        try:
-            yield from budget.run(robot.set_gripper(True))
-            reach = yield from self._reach(robot, budget, point)
-            if not reach.contact:
-                return Outcome(False, robot.tool_position(), f"no contact: {reach.reason}")
-            before = sense(robot)
-            track = {"travel": 0.0, "last_touch": robot.time(), "x": before.tool_position[0],
-                     "still": 0}
+    def _after_contact(self, robot: Robot, budget: TickBudget) -> SkillRun:
+        """Push while the tool stays in contact and keeps moving."""
+        cfg = self.config
+        before = sense(robot)
+        track = {"travel": 0.0, "last_touch": robot.time(), "x": before.tool_position[0],
+                 "still": 0}
 
-            def pushing(tick: int) -> str | None:
-                x = robot.tool_position()[0]
-                if robot.fingertip_contact():
-                    track["last_touch"] = robot.time()
-                elif robot.time() - track["last_touch"] > cfg["contact_gap"]:
-                    return "lost contact"
-                track["still"] = track["still"] + 1 if x - track["x"] < 0.0005 else 0
-                track["travel"] += max(0.0, x - track["x"])
-                track["x"] = x
-                return "blocked" if track["still"] >= 6 else None
+        def pushing(tick: int) -> str | None:
+            x = robot.tool_position()[0]
+            if robot.fingertip_contact():
+                track["last_touch"] = robot.time()
+            elif robot.time() - track["last_touch"] > cfg["contact_gap"]:
+                return "lost contact"
+            track["still"] = track["still"] + 1 if x - track["x"] < 0.0005 else 0
+            track["travel"] += max(0.0, x - track["x"])
+            track["x"] = x
+            return "blocked" if track["still"] >= 6 else None
 
-            target = before.tool_position + cfg["push_distance"] * FORWARD
-            if not robot.reachable(target):
-                target = before.tool_position + 0.5 * cfg["push_distance"] * FORWARD
-            yield from watch(robot.move_tool(target, speed=cfg["pull_speed"]), budget, pushing)
-            after = sense(robot, contact_travel=track["travel"])
-            next_point = after.tool_position
-            back = robot.tool_position() - 0.05 * FORWARD
-            yield from budget.run(robot.move_tool(back, speed=cfg["transit_speed"]))
-        except OutOfTicks as exc:
-            return Outcome(False, robot.tool_position(), f"gave up: {exc}")
+        target = before.tool_position + cfg["push_distance"] * FORWARD
+        if not robot.reachable(target):
+            target = before.tool_position + 0.5 * cfg["push_distance"] * FORWARD
+        yield from watch(robot.move_tool(target, speed=cfg["pull_speed"]), budget, pushing)
+        after = sense(robot, contact_travel=track["travel"])
+        next_point = after.tool_position
+        back = robot.tool_position() - 0.05 * FORWARD
+        yield from budget.run(robot.move_tool(back, speed=cfg["transit_speed"]))
         ok = self.verify(before, after)
         return Outcome(ok, next_point, f"pushed {after.values['contact_travel'] * 100:.1f} cm "
                                        f"in contact")

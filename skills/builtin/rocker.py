@@ -12,79 +12,48 @@ rocker; the default here (4 cm) mirrors the middle of the simulated paddle's upp
 """
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import Generator
 
 import numpy as np
 
-from skills.api import Outcome, Sensed, Skill, SkillRun, sense
-from skills.builtin._motion import FORWARD, UP, OutOfTicks, TickBudget, go_to_start, relative_change
+from skills.builtin._motion import (BRIGHTNESS_THRESHOLD, FORWARD, STANDOFF_X, SWITCH_APPROACH,
+                                    SWITCH_OVERSHOOT, TRANSIT_SPEED, UP, BrightnessSkill,
+                                    TickBudget, next_offset_param)
 from skills.params import Param
 from skills.robot import Robot
 
 __all__ = ["RockerOn", "RockerOff"]
 
 _PARAMETERS = (
-    Param("approach", float, 0.08, "distance in front of the point where the reach starts (m)",
-          0.02, 0.3),
-    Param("overshoot", float, 0.03, "how far past the point the reach looks for contact (m)",
-          0.0, 0.1),
+    SWITCH_APPROACH,
+    SWITCH_OVERSHOOT,
     Param("press_depth", float, 0.015, "how far past the contact the finger presses (m)",
           0.0, 0.05),
     Param("speed", float, 0.05, "speed of the reach and the press (m/s)", 0.01, 0.3),
-    Param("transit_speed", float, 0.5, "speed of moves through free space (m/s)", 0.05, 0.6),
-    Param("standoff_x", float, 0.30, "moves to the start pose come in at no more than this "
-          "distance in front of the base, clear of open drawers (m)", 0.0, 1.0),
-    Param("brightness_threshold", float, 0.10, "smallest relative change of mean image "
-          "brightness that counts as the light changing", 0.005, 2.0),
-    Param("next_offset", float, 0.04, "vertical offset of the complement's next_point (m)",
-          0.0, 0.2),
+    TRANSIT_SPEED,
+    STANDOFF_X,
+    BRIGHTNESS_THRESHOLD,
+    next_offset_param(0.04),
 )
 
 
-class _Rocker(Skill):
+class _Rocker(BrightnessSkill):
     """Shared body of on and off; ``direction`` is +1 (on: press the top) or −1 (off)."""
 
-    direction: ClassVar[int]
     search_sigma = (0.01, 0.04, 0.04)
     parameters = _PARAMETERS
     max_ticks = 900
 
-    def run(self, robot: Robot, point: np.ndarray) -> SkillRun:
-        cfg, budget = self.config, TickBudget(self.max_ticks)
-        point = np.asarray(point, float)
-        start = point - cfg["approach"] * FORWARD
+    def _next_point(self, point: np.ndarray) -> np.ndarray:
         # on presses the top: the complement presses below the point, and the other way round
-        next_point = point - self.direction * cfg["next_offset"] * UP
-        try:
-            yield from budget.run(robot.set_gripper(True))
-            moved = yield from go_to_start(robot, budget, start, speed=cfg["transit_speed"],
-                                           standoff_x=cfg["standoff_x"])
-            if not moved.reached:
-                why = "something is in the way" if moved.contact else moved.reason
-                return Outcome(False, next_point, f"could not reach the start pose: {why}")
-            before = sense(robot, with_image=True)
-            reach = yield from budget.run(robot.move_tool(
-                point + cfg["overshoot"] * FORWARD, speed=cfg["speed"], stop_on_contact=True))
-            if reach.contact:
-                here = robot.tool_position()
-                yield from budget.run(robot.move_tool(here + cfg["press_depth"] * FORWARD,
-                                                      speed=cfg["speed"]))
-            yield from budget.run(robot.move_tool(start, speed=cfg["transit_speed"]))
-            after = sense(robot, with_image=True)
-        except OutOfTicks as exc:
-            return Outcome(False, next_point, f"gave up: {exc}")
-        ok = self.verify(before, after)
-        change = relative_change(before, after)
-        note = "" if reach.contact else "no contact on the reach; "
-        return Outcome(ok, next_point, f"{note}brightness changed by {change:+.1%} "
-                                       f"({'light switched' if ok else 'no light change'})")
+        return point - self.direction * self.config["next_offset"] * UP
 
-    def verify(self, before: Sensed, after: Sensed) -> bool:
-        """The light changed: brightness moved by more than the threshold in our direction."""
-        if before.brightness is None or after.brightness is None:
-            return False
-        return bool(relative_change(before, after) * self.direction
-                    > self.config["brightness_threshold"])
+    def _on_contact(self, robot: Robot, budget: TickBudget) -> Generator[None, None, None]:
+        """Press ``press_depth`` further into the paddle."""
+        cfg = self.config
+        here = robot.tool_position()
+        yield from budget.run(robot.move_tool(here + cfg["press_depth"] * FORWARD,
+                                              speed=cfg["speed"]))
 
 
 class RockerOn(_Rocker):

@@ -17,7 +17,7 @@ from scipy.spatial.transform import Rotation
 from learning.errors import ConfigError
 from worlds import meshes, textures
 
-__all__ = ["Device", "coerce", "texture_image", "visual_box", "DevicePlacer", "set_link_dynamics"]
+__all__ = ["Device", "DetentSwitch", "coerce", "texture_image", "visual_box", "DevicePlacer", "set_link_dynamics"]
 
 
 class Device(ABC):
@@ -54,6 +54,40 @@ class Device(ABC):
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.name!r}, state={self.state()})"
+
+
+class DetentSwitch(Device):
+    """A light switch whose one revolute joint a detent holds at either end stop: angle > 0 is on.
+
+    Subclasses build ``self.body``, set ``joint`` (the index of the switch's revolute link) and
+    keep their mechanics in ``self.mechanics`` (``detent_torque``, ``detent_width``, ``damping``
+    and ``throw``, the end stops at ±throw).
+    """
+
+    joint: int = 0
+    mechanics: Any
+
+    def before_step(self) -> None:
+        q, qd = p.getJointState(self.body, self.joint, physicsClientId=self.client)[:2]
+        m = self.mechanics
+        torque = m.detent_torque * np.tanh(q / m.detent_width) - m.damping * qd
+        p.setJointMotorControl2(self.body, self.joint, p.TORQUE_CONTROL, force=float(torque),
+                                physicsClientId=self.client)
+
+    def angle(self) -> float:
+        """The switch joint's angle (rad); positive is on."""
+        return float(p.getJointState(self.body, self.joint, physicsClientId=self.client)[0])
+
+    def state(self) -> dict[str, Any]:
+        q = self.angle()
+        return {"on": bool(q > 0.0), "angle": q}
+
+    def set_state(self, *, on: bool) -> None:
+        q = self.mechanics.throw if on else -self.mechanics.throw
+        p.resetJointState(self.body, self.joint, q, 0.0, physicsClientId=self.client)
+
+    def light_on(self) -> bool:
+        return self.state()["on"]
 
 
 def coerce(cls: type, value: Any, *, what: str) -> Any:

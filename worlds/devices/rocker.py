@@ -8,12 +8,11 @@ paddle's edge.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import pybullet as p
 
-from worlds.devices.base import Device, DevicePlacer, set_link_dynamics, visual_box
+from worlds.devices.base import DetentSwitch, DevicePlacer, set_link_dynamics, visual_box
 
 __all__ = ["RockerMechanics", "RockerAppearance", "RockerSwitch"]
 
@@ -49,10 +48,11 @@ class RockerAppearance:
     paddle_rgb: tuple[float, float, float] = (0.98, 0.98, 0.97)
 
 
-class RockerSwitch(Device):
+class RockerSwitch(DetentSwitch):
     """Plate (fixed base) + bezel (fixed link 0) + paddle (revolute link 1). Top in = on."""
 
     kind = "rocker"
+    joint = 1
 
     def __init__(self, client: int, name: str, size: tuple[float, float],
                  mechanics: RockerMechanics, appearance: RockerAppearance,
@@ -111,24 +111,3 @@ class RockerSwitch(Device):
                 ([hx, 0, -ih - b / 2], [hx, iw + b, b / 2]),
                 ([hx, iw + b / 2, 0], [hx, b / 2, ih]),
                 ([hx, -iw - b / 2, 0], [hx, b / 2, ih])]
-
-    def before_step(self) -> None:
-        q, qd = p.getJointState(self.body, 1, physicsClientId=self.client)[:2]
-        m = self.mechanics
-        torque = m.detent_torque * np.tanh(q / m.detent_width) - m.damping * qd
-        p.setJointMotorControl2(self.body, 1, p.TORQUE_CONTROL, force=float(torque),
-                                physicsClientId=self.client)
-
-    def angle(self) -> float:
-        return float(p.getJointState(self.body, 1, physicsClientId=self.client)[0])
-
-    def state(self) -> dict[str, Any]:
-        q = self.angle()
-        return {"on": bool(q > 0.0), "angle": q}
-
-    def set_state(self, *, on: bool) -> None:
-        q = self.mechanics.throw if on else -self.mechanics.throw
-        p.resetJointState(self.body, 1, q, 0.0, physicsClientId=self.client)
-
-    def light_on(self) -> bool:
-        return self.state()["on"]

@@ -9,12 +9,11 @@ meet the lever's root right at the axis and stall there.)
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import pybullet as p
 
-from worlds.devices.base import Device, DevicePlacer, set_link_dynamics, visual_box
+from worlds.devices.base import DetentSwitch, DevicePlacer, set_link_dynamics, visual_box
 
 __all__ = ["ToggleMechanics", "ToggleAppearance", "ToggleSwitch"]
 
@@ -47,10 +46,11 @@ class ToggleAppearance:
     lever_rgb: tuple[float, float, float] = (0.96, 0.95, 0.92)
 
 
-class ToggleSwitch(Device):
+class ToggleSwitch(DetentSwitch):
     """Plate (fixed base) + lever (revolute link 0). Lever up = on = its room light on."""
 
     kind = "toggle"
+    joint = 0
 
     def __init__(self, client: int, name: str, size: tuple[float, float],
                  mechanics: ToggleMechanics, appearance: ToggleAppearance,
@@ -91,24 +91,3 @@ class ToggleSwitch(Device):
         set_link_dynamics(c, self.body, 0, inertia=m.lever_inertia, lower=-m.throw,
                           upper=m.throw, max_velocity=m.max_velocity)
         self.set_state(on=m.initially_on)
-
-    def before_step(self) -> None:
-        q, qd = p.getJointState(self.body, 0, physicsClientId=self.client)[:2]
-        m = self.mechanics
-        torque = m.detent_torque * np.tanh(q / m.detent_width) - m.damping * qd
-        p.setJointMotorControl2(self.body, 0, p.TORQUE_CONTROL, force=float(torque),
-                                physicsClientId=self.client)
-
-    def angle(self) -> float:
-        return float(p.getJointState(self.body, 0, physicsClientId=self.client)[0])
-
-    def state(self) -> dict[str, Any]:
-        q = self.angle()
-        return {"on": bool(q > 0.0), "angle": q}
-
-    def set_state(self, *, on: bool) -> None:
-        q = self.mechanics.throw if on else -self.mechanics.throw
-        p.resetJointState(self.body, 0, q, 0.0, physicsClientId=self.client)
-
-    def light_on(self) -> bool:
-        return self.state()["on"]
