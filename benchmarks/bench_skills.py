@@ -19,6 +19,7 @@ import numpy as np
 from skills.builtin.drawer import DrawerClose, DrawerOpen
 from skills.builtin.light_switch import LightSwitchDown, LightSwitchUp
 from skills.builtin.rocker import RockerOff, RockerOn
+from worlds.bench import really_changed, run_to_end
 
 SKILLS = {s.name: s for s in (LightSwitchUp(), LightSwitchDown(), RockerOn(), RockerOff(),
                               DrawerOpen(), DrawerClose())}
@@ -26,25 +27,6 @@ START = {"light_switch.up": {"on": False}, "light_switch.down": {"on": True},
          "rocker.on": {"on": False}, "rocker.off": {"on": True},
          "drawer.open": {"open": 0.0}, "drawer.close": {"open": 0.22}}
 EXTENT = {"toggle": (0.04, 0.05), "rocker": (0.04, 0.05), "drawer": (0.30, 0.15)}  # ± y, z
-
-
-def _run(motion):
-    ticks = 0
-    try:
-        while True:
-            next(motion)
-            ticks += 1
-    except StopIteration as stop:
-        return stop.value, ticks
-
-
-def changed(name: str, before: dict, after: dict) -> bool:
-    """Ground truth of success: the device went the skill's way."""
-    if "on" in before:
-        wanted = name in ("light_switch.up", "rocker.on")
-        return before["on"] != wanted and after["on"] == wanted
-    moved = after["open"] - before["open"]
-    return moved >= 0.10 if name == "drawer.open" else -moved >= 0.10
 
 
 def probe(world, stop, name: str, grid: int):
@@ -65,9 +47,9 @@ def probe(world, stop, name: str, grid: int):
                 abs(z) <= spec.size[1] / 2 else 0.0
             point = (T_base_map @ spec.T_map_device @ np.array([x, y, z, 1.0]))[:3]
             t0 = time.perf_counter()
-            outcome, _ = _run(SKILLS[name].execute(world.robot, point))
+            outcome, _ = run_to_end(SKILLS[name].execute(world.robot, point))
             times.append((time.perf_counter() - t0) * 1000)
-            truth = changed(name, before, world.ground_truth(stop.device))
+            truth = really_changed(name, before, world.ground_truth(stop.device))
             agree += truth == outcome.success
             cells.append("#" if truth and outcome.success else
                          "." if not truth and not outcome.success else "!")

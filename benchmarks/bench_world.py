@@ -13,15 +13,9 @@ import time
 
 import numpy as np
 
+from worlds.bench import finish
+
 __all__ = ["render_ms", "skill_ms", "main"]
-
-
-def _run(motion):
-    try:
-        while True:
-            next(motion)
-    except StopIteration as stop:
-        return stop.value
 
 
 def _hint_in_base(world, stop) -> np.ndarray:
@@ -35,7 +29,7 @@ def render_ms(home: str = "aware_home", *, device: str | None = None, repeats: i
     with SimWorld(home, seed=seed, image_size=image_size) as world:
         stop = world.home.tour_stop(device) if device else world.home.tour[0]
         world.place_robot(stop.parking_pose)
-        _run(world.robot.look_at(_hint_in_base(world, stop)))
+        finish(world.robot.look_at(_hint_in_base(world, stop)))
         world.robot.capture()                           # warm-up: textures, meshes
         times = []
         for _ in range(repeats):
@@ -63,8 +57,8 @@ def skill_ms(home: str = "aware_home", *, device: str | None = None, repeats: in
                                                    else {"on": False}))
             point = _hint_in_base(world, stop)
             t0 = time.perf_counter()
-            outcome = _run(skill.execute(world.robot, point,
-                                         safe_zone=world.home.devices[stop.device].safe_zone))
+            outcome = finish(skill.execute(world.robot, point,
+                                           safe_zone=world.home.devices[stop.device].safe_zone))
             results.append(((time.perf_counter() - t0) * 1000.0, bool(outcome.success)))
         return results
 

@@ -169,14 +169,19 @@ def _train_one(session, env: BuildEnv, name: str, max_visits: int, labels: int,
 
 
 def operate(session, device: str, skill: str, *, tries: int = 3, strategy: str = "mode",
-            tag: str = "", trace: str | Path | Tracer | None = None) -> OperateResult:
+            tag: str = "", skip_if_done: bool = False,
+            trace: str | Path | Tracer | None = None) -> OperateResult:
     """Drive to ``device`` and run ``skill`` with retry; every outcome goes into the store
-    (origin 'runtime', tagged ``tag`` so an evaluation can discard a trial's data)."""
+    (origin 'runtime', tagged ``tag`` so an evaluation can discard a trial's data).
+
+    ``skip_if_done`` (the YAML ``operate`` node's default) does nothing when the robot believes
+    the device is already in the skill's end state; off here, because an evaluation trial sets
+    the device's state itself. ``tries`` is 0 for a skipped operation."""
     if skill not in session.registry:
         session.registry.get(skill)           # raises PluginError naming what exists
     context = Context(origin="runtime", tag=tag)
     root = operate_tree(BuildEnv(session.home, session.registry), device, skill, tries=tries,
-                        strategy=strategy)
+                        strategy=strategy, skip_if_done=skip_if_done)
     result = _run(session, root, context, trace)
     _check(result, f"operating '{device}'")
     state = context.state(device, skill)

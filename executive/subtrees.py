@@ -13,8 +13,8 @@ import py_trees
 from py_trees.composites import Selector, Sequence as Seq
 from py_trees.decorators import Inverter, Repeat, Retry
 
-from executive.nodes import (Act, AllPosesConverged, Applicable, ChoosePracticePose, Converged,
-                             Labelled, MarkPoseConverged, NavToDevice, NavToPose, Perceive,
+from executive.nodes import (Act, AllPosesConverged, AlreadyDone, Applicable, ChoosePracticePose,
+                             Converged, Labelled, MarkPoseConverged, NavToDevice, NavToPose, Perceive,
                              Practising, Record, RegisterDevice, SelectPoint, Verify)
 from executive.nodes.select import STRATEGIES
 from learning.errors import ConfigError
@@ -176,13 +176,21 @@ def tour(env: BuildEnv, device: str, max_attempts: int = 30, sigma: float = 0.04
 
 
 def operate(env: BuildEnv, device: str, skill: str, tries: int = 3,
-            strategy: str = "mode") -> Seq:
+            strategy: str = "mode", skip_if_done: bool = True) -> py_trees.behaviour.Behaviour:
     """Execution with retry: drive to the device, capture, act at the best point; on failure
-    record the negative, refit and reselect from the same capture, up to ``tries``."""
-    return Seq(f"operate {device}: {skill}", memory=True, children=[
+    record the negative, refit and reselect from the same capture, up to ``tries``.
+
+    With ``skip_if_done`` nothing moves when the skill's own last success on the device already
+    left it in the end state (the light is already off): acting would only fail and teach the
+    learner a wrong negative."""
+    act = Seq(f"operate {device}: {skill}", memory=True, children=[
         NavToDevice(device=device),
         Perceive(device=device, skill=skill, purpose="runtime"),
         retry_after_failure(device, skill, tries, strategy, origin="")])
+    if not skip_if_done:
+        return act
+    return Selector(f"{skill} on {device} unless done", memory=True, children=[
+        AlreadyDone(device=device, skill=skill), act])
 
 
 @dataclass(frozen=True)
@@ -203,7 +211,9 @@ SUBTREES: dict[str, Subtree] = {s.kind: s for s in (
     Subtree("operate", "Drive to the device, perceive, act at the best point; retry after "
             "failure from the same capture, learning from every outcome.",
             (_DEVICE, _SKILL, Param("tries", int, 3, "executions at most", low=1, high=50),
-             Param("strategy", str, "mode", "point choice", choices=STRATEGIES)),
+             Param("strategy", str, "mode", "point choice", choices=STRATEGIES),
+             Param("skip_if_done", bool, True, "do nothing when the skill's own last success "
+                   "already left the device in its end state")),
             lambda env, **c: operate(env, **c), needs_skill=True),
     Subtree("retry_after_failure", "Act on the current capture; on failure record, refit, "
             "reselect from the same capture, up to N tries.",

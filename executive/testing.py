@@ -4,22 +4,30 @@ skill pair whose success depends on where it acts, and a home with one device.
 Used by the executive's tests and handy for trying a tree by hand::
 
     robot, registry, home = stand_in_world()
+
+``stand_in_handles`` gives everything a tree is set up with (robot, store, registry, home, rng,
+settings) in one mapping, with settings small enough for tests.
 """
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 from types import SimpleNamespace
 from typing import Any, Callable
 
 import numpy as np
 
+from executive.settings import Settings
+from learning import DeviceStore
+from perception.features import PatchFeatures
 from perception.frame import Frame
 from skills.api import Outcome, Sensed, Skill, SkillRun
 from skills.registry import SkillRegistry
 from skills.robot import Pose2D, Robot
 from skills.testing import ScriptedRobot
 
-__all__ = ["WallRobot", "scripted_pair", "stand_in_home", "stand_in_world", "DEVICE", "HINT"]
+__all__ = ["WallRobot", "scripted_pair", "stand_in_home", "stand_in_world", "stand_in_handles",
+           "DEVICE", "HINT"]
 
 DEVICE = "test_switch"
 HINT = np.array([0.8, 0.0, 1.0])          # map frame: the middle of the wall the robot faces
@@ -100,3 +108,19 @@ def stand_in_world(works: Callable[[np.ndarray], bool] = lambda p: p[2] > 1.0, *
     """``(robot, registry, home)`` for a scripted device."""
     pair = scripted_pair(works, **kw)
     return WallRobot(), SkillRegistry.from_classes(pair), stand_in_home()
+
+
+def stand_in_handles(store_path: str | os.PathLike, *, seed: int = 0,
+                     skills: tuple[type[Skill], type[Skill]] | None = None) -> dict[str, Any]:
+    """The handles a tree is set up with, on the stand-in world, with small settings for tests.
+
+    ``robot`` (a :class:`WallRobot`), ``store`` (opened at ``store_path``; the caller closes it),
+    ``registry`` (of ``skills``, by default :func:`scripted_pair`), ``home``, ``rng`` (seeded by
+    ``seed``) and ``settings`` (40 candidates, 8 PCA components, small patch features).
+    """
+    pair = skills if skills is not None else scripted_pair()
+    return dict(robot=WallRobot(), store=DeviceStore.open(store_path),
+                registry=SkillRegistry.from_classes(pair), home=stand_in_home(),
+                rng=np.random.default_rng(seed),
+                settings=Settings(candidates_practice=40, candidates_runtime=40, pca_components=8,
+                                  features=PatchFeatures((9, 17), 5)))

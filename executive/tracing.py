@@ -21,7 +21,7 @@ def node_path(node: py_trees.behaviour.Behaviour) -> str:
     return "/".join(reversed(names))
 
 
-_FINISHED = (py_trees.common.Status.SUCCESS.value, py_trees.common.Status.FAILURE.value)
+_FINISHED = (py_trees.common.Status.SUCCESS.value, py_trees.common.Status.FAILURE.value, "reset")
 
 
 def _shape(node: py_trees.behaviour.Behaviour) -> str:

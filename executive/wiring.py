@@ -5,6 +5,7 @@ one :class:`Session`. A real robot would replace :func:`open_session` and nothin
 """
 from __future__ import annotations
 
+import json
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -13,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from executive.settings import Settings
+from learning.errors import StoreError
 
 __all__ = ["Session", "open_session", "default_store_path", "load_home", "STORE_ENV"]
 
@@ -70,8 +72,12 @@ class Session:
         return dict(robot=self.robot, store=self.store, registry=self.registry, home=self.home,
                     rng=self.rng, settings=self.settings)
 
+    world_state_path: Path | None = None
+
     def close(self) -> None:
         if self.world is not None:
+            if self.world_state_path is not None:
+                save_world_state(self.world, self.world_state_path)
             self.world.close()
             self.world = None
         if self.store is not None:
@@ -85,7 +91,8 @@ def open_session(world: str | Any = "aware_home", store: str | Path | Any | None
     """Open home, registry and store; with ``simulate`` also build the pybullet world.
 
     ``world`` is a home name/path or an already loaded home; ``store`` a path, an open
-    DeviceStore, or None for :func:`default_store_path`.
+    DeviceStore, or None for :func:`default_store_path`. With a store path, the simulated
+    devices' states persist between sessions in ``<store>.<home>.world.json`` beside it.
     """
     from learning.store import DeviceStore
     from skills.registry import SkillRegistry
@@ -94,6 +101,14 @@ def open_session(world: str | Any = "aware_home", store: str | Path | Any | None
         path = Path(store) if store is not None else default_store_path()
         path.parent.mkdir(parents=True, exist_ok=True)
         store = DeviceStore.open(path)
+    else:
+        path = None
+    try:
+        _check_homes(store, home)
+    except StoreError:
+        if path is not None:
+            store.close()
+        raise
     session = Session(home=home, store=store, registry=SkillRegistry.discover(),
                       rng=np.random.default_rng(seed), settings=settings or Settings())
     if simulate:
@@ -101,4 +116,39 @@ def open_session(world: str | Any = "aware_home", store: str | Path | Any | None
         import worlds
         session.world = worlds.SimWorld(home, seed=seed, image_size=image_size)
         session.robot = session.world.robot
+        if path is not None:
+            session.world_state_path = path.with_name(f"{path.stem}.{home.name}.world.json")
+            restore_world_state(session.world, session.world_state_path)
     return session
+
+
+def _check_homes(store: Any, home: Any) -> None:
+    """A device name of this home that the store holds for another home is an error: its
+    poses and examples belong to that other home."""
+    for record in store.devices():
+        if record.name in home.devices and record.home != home.name:
+            raise StoreError(f"{store.path}: device '{record.name}' was toured in home "
+                             f"'{record.home}', not '{home.name}' — use one store per home "
+                             f"(--store)")
+
+
+def save_world_state(world: Any, path: Path) -> None:
+    """Remember the simulated devices' states (a light left on stays on for the next command,
+    as in a real home). Written atomically; the simulator's business, never the skills'."""
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(json.dumps({"home": world.home.name, "devices": world.device_states()},
+                              indent=1))
+    os.replace(tmp, path)
+
+
+def restore_world_state(world: Any, path: Path) -> None:
+    """Put the simulated devices back where the last command left them (if it left a file)."""
+    try:
+        saved = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return
+    if saved.get("home") != world.home.name:
+        return
+    for name, state in saved.get("devices", {}).items():
+        if name in world.devices and state:
+            world.set_device_state(name, **state)

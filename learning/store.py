@@ -361,8 +361,8 @@ class DeviceStore:
         rows = self._read("SELECT * FROM devices WHERE name = ?", (name,))
         if not rows:
             known = [r[0] for r in self._read("SELECT name FROM devices ORDER BY name")]
-            raise StoreError(f"{self.path}: no device {name!r}; stored devices: "
-                             f"{', '.join(known) or '(none)'}")
+            raise StoreError(f"{self.path}: no device {name!r} (the home tour stores it); "
+                             f"stored devices: {', '.join(known) or '(none)'}")
         return self._device_from_row(rows[0])
 
     def devices(self) -> list[DeviceRecord]:

@@ -16,6 +16,7 @@ import pybullet as p
 from perception.frame import Frame
 from skills.robot import Pose2D
 from worlds.arm import Arm
+from worlds.bench import really_changed, run_to_end
 from worlds.devices import build_device
 from worlds.engine import PHYSICS_DT, new_client
 
@@ -162,23 +163,7 @@ KIND_OF = {"light_switch": "toggle", "rocker": "rocker", "drawer": "drawer"}
 
 def run_skill(robot, skill, point):
     """Execute a skill to the end; return (Outcome, ticks)."""
-    run = skill.execute(robot, np.asarray(point, float))
-    ticks = 0
-    try:
-        while True:
-            next(run)
-            ticks += 1
-    except StopIteration as done:
-        return done.value, ticks
-
-
-def really_changed(skill_name: str, before: dict, after: dict) -> bool:
-    """Ground truth of a skill's success: the device went the skill's way."""
-    if "on" in before:
-        wanted = skill_name in ("light_switch.up", "rocker.on")
-        return before["on"] != wanted and after["on"] == wanted
-    moved = after["open"] - before["open"]
-    return moved >= 0.10 if skill_name == "drawer.open" else -moved >= 0.10
+    return run_to_end(skill.execute(robot, np.asarray(point, float)))
 
 
 def probe(world, skill, ys, zs):

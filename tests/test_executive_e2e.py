@@ -15,6 +15,11 @@ def cli(verb, *args, store, tmp_path):
                           capture_output=True, text=True, timeout=300, env=env, cwd=tmp_path)
 
 
+def _examples(store):
+    return store.examples("rocker_switch", "rocker.on") + store.examples("rocker_switch",
+                                                                         "rocker.off")
+
+
 def test_tour_practice_and_two_runs_learn_into_the_store(tmp_path):
     """Tour → 2 practice visits → run → run: every outcome is in the store, runs add to it."""
     store = tmp_path / "store.sqlite"
@@ -25,25 +30,30 @@ def test_tour_practice_and_two_runs_learn_into_the_store(tmp_path):
     assert train.returncode in (0, 1), train.stderr          # 1: not converged yet (resumable)
     assert "rocker_switch" in train.stdout and "poses" in train.stdout
     tree = tmp_path / "op.yaml"
-    tree.write_text("tree:\n  operate: {device: rocker_switch, skill: rocker.on, tries: 3}\n")
+    # off then on: whatever state practice left the switch in, each run acts at least once
+    # (an operate whose skill's own last success already left the device in its end state
+    # is skipped)
+    tree.write_text("tree:\n  sequence:\n    memory: true\n    children:\n"
+                    "      - operate: {device: rocker_switch, skill: rocker.off, tries: 3}\n"
+                    "      - operate: {device: rocker_switch, skill: rocker.on, tries: 3}\n")
     with DeviceStore.open(store) as s:
-        before = len(s.examples("rocker_switch", "rocker.on"))
+        before = len(_examples(s))
     first = cli("run", str(tree), "--trace", str(tmp_path / "t.jsonl"), store=store,
                 tmp_path=tmp_path)
     assert first.returncode in (0, 1) and "Traceback" not in first.stderr, first.stderr
     with DeviceStore.open(store) as s:
-        after_first = s.examples("rocker_switch", "rocker.on")
+        after_first = _examples(s)
         runtime = [e for e in after_first if e.origin == "runtime"]
         assert len(after_first) > before and len(runtime) == first.stdout.count("recorded ")
     second = cli("run", str(tree), store=store, tmp_path=tmp_path)
     assert second.returncode in (0, 1) and "Traceback" not in second.stderr
     with DeviceStore.open(store) as s:
-        assert len(s.examples("rocker_switch", "rocker.on")) > len(after_first)
+        assert len(_examples(s)) > len(after_first)
     events = [json.loads(l) for l in (tmp_path / "t.jsonl").read_text().splitlines()]
-    assert any("act(rocker_switch, rocker.on)" in e["node"] for e in events)
+    assert any("act(rocker_switch, rocker." in e["node"] for e in events)
     shown = subprocess.run([sys.executable, "-m", "executive.trace", str(tmp_path / "t.jsonl")],
                            capture_output=True, text=True, timeout=60)
-    assert shown.returncode == 0 and "act(rocker_switch, rocker.on)" in shown.stdout
+    assert shown.returncode == 0 and "act(rocker_switch, rocker." in shown.stdout
 
 
 def test_unknown_device_exits_with_one_line(tmp_path):

@@ -7,11 +7,8 @@ from executive.context import Context
 from executive.nodes import (Act, Applicable, ChoosePracticePose, Converged, Labelled,
                              MarkPoseConverged, NavToDevice, NavToPose, Perceive, Record,
                              RegisterDevice, SelectPoint, Verify, LEAF_NODES)
-from executive.settings import Settings
-from executive.testing import DEVICE, WallRobot, scripted_pair, stand_in_home
-from learning import DeviceStore
+from executive.testing import DEVICE, scripted_pair, stand_in_handles
 from learning.errors import ConfigError, NavigationError
-from perception.features import PatchFeatures
 from skills.api import Outcome
 from skills.registry import SkillRegistry
 
@@ -20,12 +17,9 @@ ON, OFF = "scripted.on", "scripted.off"
 
 @pytest.fixture
 def world(tmp_path):
-    pair = scripted_pair(lambda p: p[2] > 1.0)
-    handles = dict(robot=WallRobot(), store=DeviceStore.open(tmp_path / "s.db"),
-                   registry=SkillRegistry.from_classes(pair), home=stand_in_home(),
-                   rng=np.random.default_rng(0), trace=None, context=Context(),
-                   settings=Settings(candidates_practice=40, candidates_runtime=40,
-                                     pca_components=8, features=PatchFeatures((9, 17), 5)))
+    handles = stand_in_handles(tmp_path / "s.db", seed=0,
+                               skills=scripted_pair(lambda p: p[2] > 1.0))
+    handles.update(trace=None, context=Context())
     yield handles
     handles["store"].close()
 

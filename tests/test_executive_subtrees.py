@@ -1,16 +1,12 @@
 """The paper's subtrees, tick by tick, on the stand-in robot and scripted skills."""
-import numpy as np
 import pytest
 from py_trees.common import Status
 
 from executive.context import Context
 from executive.runner import run_tree
-from executive.settings import Settings
 from executive.subtrees import BuildEnv, operate, tour, training
-from executive.testing import DEVICE, WallRobot, scripted_pair, stand_in_home
+from executive.testing import DEVICE, scripted_pair, stand_in_handles
 from executive.tracing import Tracer
-from learning import DeviceStore
-from perception.features import PatchFeatures
 from skills.registry import SkillRegistry
 
 ON, OFF = "scripted.on", "scripted.off"
@@ -19,11 +15,7 @@ ON, OFF = "scripted.on", "scripted.off"
 @pytest.fixture
 def session(tmp_path):
     pair = scripted_pair(lambda p: p[2] > 1.0)
-    s = dict(robot=WallRobot(), store=DeviceStore.open(tmp_path / "s.db"),
-             registry=SkillRegistry.from_classes(pair), home=stand_in_home(),
-             rng=np.random.default_rng(1),
-             settings=Settings(candidates_practice=40, candidates_runtime=40, pca_components=8,
-                               features=PatchFeatures((9, 17), 5)))
+    s = stand_in_handles(tmp_path / "s.db", seed=1, skills=pair)
     s["log"] = pair[0].log
     yield s
     s["store"].close()
@@ -71,7 +63,8 @@ def test_retry_after_failure_records_and_reselects_from_the_same_capture(session
     run(session, tour(env, DEVICE), origin="tour")
     # make the first runtime pick fail: success only well above the hint
     session["registry"] = SkillRegistry.from_classes(scripted_pair(lambda p: p[2] > 1.06))
-    result, context, tracer = run(session, operate(env, DEVICE, ON, tries=6), tag="t1")
+    result, context, tracer = run(session, operate(env, DEVICE, ON, tries=6, skip_if_done=False),
+                                  tag="t1")
     runtime = session["store"].examples(DEVICE, ON, origin="runtime")
     assert len(runtime) == context.state(DEVICE, ON).tries >= 1
     assert all(e.tag == "t1" for e in runtime)
@@ -123,8 +116,20 @@ def test_a_fault_stops_the_tree_and_keeps_what_was_recorded(session):
     before = session["store"].counts(DEVICE, ON)
     session["registry"] = SkillRegistry.from_classes(scripted_pair(raises=RuntimeError("boom")))
     stops = session["robot"].stop_calls
-    result, _, tracer = run(session, operate(env, DEVICE, ON, tries=3))
+    result, _, tracer = run(session, operate(env, DEVICE, ON, tries=3, skip_if_done=False))
     assert result.fault and "RuntimeError: boom" in result.fault
     assert session["store"].counts(DEVICE, ON) == before
     assert session["robot"].stop_calls > stops
     assert any(e["status"] == "FAILURE" and "fault" in e["message"] for e in tracer.events)
+
+
+def test_operate_skips_when_its_own_last_success_left_the_device_done(session):
+    """operate does nothing when the skill itself succeeded last on the device; else it acts."""
+    env = BuildEnv(session["home"], session["registry"])
+    run(session, tour(env, DEVICE), origin="tour")
+    calls = len(session["log"])
+    result, context, tracer = run(session, operate(env, DEVICE, ON), last_success={DEVICE: ON})
+    assert result.ok and len(session["log"]) == calls and context.state(DEVICE, ON).tries == 0
+    assert any("already done" in e["message"] for e in tracer.events)
+    result, context, _ = run(session, operate(env, DEVICE, ON), last_success={DEVICE: OFF})
+    assert context.state(DEVICE, ON).tries >= 1 and len(session["log"]) > calls

@@ -6,14 +6,7 @@ import pytest
 
 import worlds
 from perception.cloud import RegisteredCloud
-
-
-def _run(motion):
-    try:
-        while True:
-            next(motion)
-    except StopIteration as stop:
-        return stop.value
+from worlds.bench import finish
 
 
 def _to_base(world, point_map):
@@ -37,7 +30,7 @@ def _view(world, device, image_size=None):
     stop = world.home.tour_stop(device)
     world.place_robot(stop.parking_pose)
     spec = world.home.devices[device]
-    _run(world.robot.look_at(_to_base(world, spec.position)))
+    finish(world.robot.look_at(_to_base(world, spec.position)))
     return spec, world.robot.capture()
 
 

@@ -9,19 +9,12 @@ import pytest
 import worlds
 from learning.errors import NavigationError
 from skills.robot import Pose2D
+from worlds.bench import finish
 from worlds.navigation import NavigationErrorModel, plan_path
 
 # The paper's motion-capture std (cm) of a point 50 cm in front of the robot, two sites.
 PAPER_FORWARD = (1.85, 1.55)
 PAPER_SIDEWAYS = (1.79, 2.38)
-
-
-def _run(motion):
-    try:
-        while True:
-            next(motion)
-    except StopIteration as stop:
-        return stop.value
 
 
 def _point_errors(world, goal: Pose2D, away: Pose2D, n: int) -> np.ndarray:
@@ -31,8 +24,8 @@ def _point_errors(world, goal: Pose2D, away: Pose2D, n: int) -> np.ndarray:
     c, s = math.cos(goal.theta), math.sin(goal.theta)
     out = []
     for _ in range(n):
-        _run(world.robot.navigate_to(away))
-        _run(world.robot.navigate_to(goal))
+        finish(world.robot.navigate_to(away))
+        finish(world.robot.navigate_to(goal))
         got = world.true_pose().matrix() @ ahead
         d = got[:2] - want[:2]
         out.append([c * d[0] + s * d[1], -s * d[0] + c * d[1]])
@@ -71,7 +64,7 @@ def test_goal_inside_an_obstacle_is_refused(lab):
     """Navigating into a wall or furniture raises NavigationError and does not move the base."""
     before = lab.true_pose()
     with pytest.raises(NavigationError, match="inside an obstacle"):
-        _run(lab.robot.navigate_to(Pose2D(0.05, 2.5, 0.0)))
+        finish(lab.robot.navigate_to(Pose2D(0.05, 2.5, 0.0)))
     assert lab.true_pose() == before
 
 
@@ -89,7 +82,7 @@ def test_same_seed_same_errors_different_seed_different_errors():
     poses = []
     for seed in (5, 5, 6):
         with worlds.SimWorld("hrl_lab", seed=seed, image_size=(32, 24)) as world:
-            _run(world.robot.navigate_to(world.home.tour[0].parking_pose))
+            finish(world.robot.navigate_to(world.home.tour[0].parking_pose))
             poses.append(world.true_pose())
     assert poses[0] == poses[1]
     assert poses[0] != poses[2]

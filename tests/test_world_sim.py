@@ -6,14 +6,7 @@ import pytest
 
 import worlds
 from skills.robot import Robot
-
-
-def _run(motion):
-    try:
-        while True:
-            next(motion)
-    except StopIteration as stop:
-        return stop.value
+from worlds.bench import finish
 
 
 def _episode(seed: int):
@@ -21,12 +14,12 @@ def _episode(seed: int):
     with worlds.SimWorld("hrl_lab", seed=seed, image_size=(64, 48)) as world:
         stop = world.home.tour[0]
         robot = world.robot
-        _run(robot.navigate_to(stop.parking_pose))
+        finish(robot.navigate_to(stop.parking_pose))
         hint = (np.linalg.inv(robot.estimated_pose().matrix()) @ np.append(stop.hint, 1))[:3]
-        _run(robot.look_at(hint))
+        finish(robot.look_at(hint))
         frame = robot.capture()
-        _run(robot.set_gripper(True))
-        result = _run(robot.move_tool(hint - [0.05, 0, 0], speed=0.1))
+        finish(robot.set_gripper(True))
+        result = finish(robot.move_tool(hint - [0.05, 0, 0], speed=0.1))
         return (frame.rgb.copy(), frame.depth.copy(), world.true_pose(), result,
                 robot.tool_position(), robot.time())
 

@@ -131,6 +131,15 @@ class SimWorld:
         self.arm.on_base_moved()
         device.set_state(**state)
 
+    def device_states(self) -> dict[str, dict[str, Any]]:
+        """Each device's state as ``set_device_state`` takes it (``{'on': True}``,
+        ``{'open': 0.12}``): what a persisted home remembers between runs."""
+        out = {}
+        for name, device in self.devices.items():
+            state = device.state()
+            out[name] = {key: state[key] for key in ("on", "open") if key in state}
+        return out
+
     def lights_on(self) -> dict[str, bool]:
         """Which rooms' ceiling lights are on (a room is lit when any of its switches is on)."""
         lit = {room.name: False for room in self.home.rooms}

@@ -92,6 +92,25 @@ class Applicable(ExecutiveNode):
         return self.succeed(f"last success on '{device}': {last or 'none'}")
 
 
+class AlreadyDone(ExecutiveNode):
+    """SUCCESS when the robot's own outcomes say the device is already in the state this skill
+    produces (its last success on the device was this skill); FAILURE otherwise."""
+
+    kind = "already_done"
+    summary = "SUCCESS if the skill's own last success already left the device in its end state."
+    parameters = (
+        Param("device", str, REQUIRED, "device name"),
+        Param("skill", str, REQUIRED, "skill that would run"),
+    )
+
+    def step(self) -> Status:
+        device, skill = self.config["device"], self.config["skill"]
+        last = last_success(self.store, self.context, device)
+        if last == skill:
+            return self.succeed(f"already done: '{skill}' was the last success on '{device}'")
+        return self.fail(f"not done yet: last success on '{device}' was {last or 'none'}")
+
+
 class AllPosesConverged(ExecutiveNode):
     """SUCCESS when every practice pose of the device is converged for both skills."""
 

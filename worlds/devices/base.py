@@ -17,7 +17,8 @@ from scipy.spatial.transform import Rotation
 from learning.errors import ConfigError
 from worlds import meshes, textures
 
-__all__ = ["Device", "DetentSwitch", "coerce", "texture_image", "visual_box", "DevicePlacer", "set_link_dynamics"]
+__all__ = ["Device", "DetentSwitch", "coerce", "texture_image", "visual_box", "DevicePlacer",
+           "set_link_dynamics"]
 
 
 class Device(ABC):
@@ -59,13 +60,29 @@ class Device(ABC):
 class DetentSwitch(Device):
     """A light switch whose one revolute joint a detent holds at either end stop: angle > 0 is on.
 
-    Subclasses build ``self.body``, set ``joint`` (the index of the switch's revolute link) and
-    keep their mechanics in ``self.mechanics`` (``detent_torque``, ``detent_width``, ``damping``
-    and ``throw``, the end stops at ±throw).
+    Subclasses set ``joint`` (the index of the switch's revolute link) and build ``self.body``
+    on the wall plate (:meth:`_plate_base`). Their ``mechanics`` have ``detent_torque``,
+    ``detent_width``, ``damping``, ``throw`` (the end stops at ±throw) and ``plate_thickness``;
+    their ``appearance`` has ``plate_rgb`` and ``plate_texture``.
     """
 
     joint: int = 0
-    mechanics: Any
+
+    def __init__(self, client: int, name: str, mechanics: Any, appearance: Any):
+        super().__init__(client, name)
+        self.mechanics, self.appearance = mechanics, appearance
+
+    def _plate_base(self, size: tuple[float, float], place: DevicePlacer) -> dict[str, Any]:
+        """``createMultiBody`` keywords of the fixed base: the wall plate, ``size`` (width,
+        height) and ``plate_thickness`` deep, its face at the device origin."""
+        c, t, a = self.client, self.mechanics.plate_thickness, self.appearance
+        half = [t / 2, float(size[0]) / 2, float(size[1]) / 2]
+        return dict(baseMass=0.0,
+                    baseCollisionShapeIndex=p.createCollisionShape(p.GEOM_BOX, halfExtents=half,
+                                                                   physicsClientId=c),
+                    baseVisualShapeIndex=visual_box(c, half, a.plate_rgb, a.plate_texture,
+                                                    f"{self.name}-plate"),
+                    basePosition=place.point([-t / 2, 0.0, 0.0]), baseOrientation=place.quat)
 
     def before_step(self) -> None:
         q, qd = p.getJointState(self.body, self.joint, physicsClientId=self.client)[:2]

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet as p
 
-from worlds.devices.base import DetentSwitch, DevicePlacer, set_link_dynamics, visual_box
+from worlds.devices.base import DetentSwitch, DevicePlacer, set_link_dynamics
 
 __all__ = ["RockerMechanics", "RockerAppearance", "RockerSwitch"]
 
@@ -57,13 +57,10 @@ class RockerSwitch(DetentSwitch):
     def __init__(self, client: int, name: str, size: tuple[float, float],
                  mechanics: RockerMechanics, appearance: RockerAppearance,
                  T_map_device: np.ndarray):
-        super().__init__(client, name)
+        super().__init__(client, name, mechanics, appearance)
         m, a = mechanics, appearance
-        self.mechanics, self.appearance = m, a
-        width, height = float(size[0]), float(size[1])
         place = DevicePlacer(T_map_device)
         c, t = client, m.plate_thickness
-        plate_half = [t / 2, width / 2, height / 2]
         paddle_half = [m.paddle_thickness / 2, m.paddle_width / 2, m.paddle_height / 2]
         bezel_boxes = self._bezel_boxes(m)
         bezel_col = p.createCollisionShapeArray(
@@ -74,12 +71,7 @@ class RockerSwitch(DetentSwitch):
             visualFramePositions=[b[0] for b in bezel_boxes],
             rgbaColors=[[*a.bezel_rgb, 1.0]] * 4, physicsClientId=c)
         self.body = p.createMultiBody(
-            baseMass=0.0,
-            baseCollisionShapeIndex=p.createCollisionShape(p.GEOM_BOX, halfExtents=plate_half,
-                                                           physicsClientId=c),
-            baseVisualShapeIndex=visual_box(c, plate_half, a.plate_rgb, a.plate_texture,
-                                            f"{name}-plate"),
-            basePosition=place.point([-t / 2, 0.0, 0.0]), baseOrientation=place.quat,
+            **self._plate_base(size, place),
             linkMasses=[0.01, m.paddle_mass],
             linkCollisionShapeIndices=[bezel_col, p.createCollisionShape(
                 p.GEOM_BOX, halfExtents=paddle_half, physicsClientId=c)],

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet as p
 
-from worlds.devices.base import DetentSwitch, DevicePlacer, set_link_dynamics, visual_box
+from worlds.devices.base import DetentSwitch, DevicePlacer, set_link_dynamics
 
 __all__ = ["ToggleMechanics", "ToggleAppearance", "ToggleSwitch"]
 
@@ -55,24 +55,16 @@ class ToggleSwitch(DetentSwitch):
     def __init__(self, client: int, name: str, size: tuple[float, float],
                  mechanics: ToggleMechanics, appearance: ToggleAppearance,
                  T_map_device: np.ndarray):
-        super().__init__(client, name)
+        super().__init__(client, name, mechanics, appearance)
         m, a = mechanics, appearance
-        self.mechanics, self.appearance = m, a
-        width, height = float(size[0]), float(size[1])
         place = DevicePlacer(T_map_device)
         t = m.plate_thickness
-        plate_half = [t / 2, width / 2, height / 2]
         # The lever runs from its pivot (inside the switch body, behind the face) out of the plate.
         lever_half = [(m.lever_length + m.pivot_depth) / 2, m.lever_width / 2,
                       m.lever_thickness / 2]
         c = client
         self.body = p.createMultiBody(
-            baseMass=0.0,
-            baseCollisionShapeIndex=p.createCollisionShape(p.GEOM_BOX, halfExtents=plate_half,
-                                                           physicsClientId=c),
-            baseVisualShapeIndex=visual_box(c, plate_half, a.plate_rgb, a.plate_texture,
-                                            f"{name}-plate"),
-            basePosition=place.point([-t / 2, 0.0, 0.0]), baseOrientation=place.quat,
+            **self._plate_base(size, place),
             linkMasses=[m.lever_mass],
             linkCollisionShapeIndices=[p.createCollisionShape(
                 p.GEOM_BOX, halfExtents=lever_half, collisionFramePosition=[lever_half[0], 0, 0],
