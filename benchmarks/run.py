@@ -2,7 +2,7 @@
 
 The world (render and skill execution times), the learning hot path against one render, and the
 evaluation's headline numbers (a small evaluation, or ``--evaluation DIR`` to summarise a full
-one). Prints the page and writes it to ``--out`` (default ``bench-output/results.md``).
+one). Prints the page and writes it to ``--out`` (default ``out/bench/results.md``).
 """
 from __future__ import annotations
 
@@ -39,7 +39,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--repeats", type=int, default=6)
     p.add_argument("--evaluation", default=None, metavar="DIR",
                    help="summarise this finished evaluation instead of running a small one")
-    p.add_argument("--out", default="bench-output/results.md", metavar="FILE")
+    p.add_argument("--out", default="out/bench/results.md", metavar="FILE")
     args = p.parse_args(argv)
     from benchmarks import bench_evaluation, bench_learning
     sections = [f"# homeskills benchmarks — {time.strftime('%Y-%m-%d %H:%M %Z')}", "",

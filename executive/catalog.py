@@ -97,6 +97,10 @@ def _inverter(env, name, config, children):
     return py_trees.decorators.Inverter(name or "inverter", children[0])
 
 
+def _force_success(env, name, config, children):
+    return py_trees.decorators.FailureIsSuccess(name or "force success", children[0])
+
+
 _STRUCTURE = (
     NodeType("sequence", "composite", "Tick children in order; FAILURE at the first that fails.",
              (_MEMORY,), _sequence),
@@ -113,6 +117,8 @@ _STRUCTURE = (
     NodeType("timeout", "decorator", "FAILURE when the child runs longer than `seconds` (wall "
              "clock).", (Param("seconds", float, REQUIRED, "time limit", low=0.0),), _timeout),
     NodeType("inverter", "decorator", "Swap the child's SUCCESS and FAILURE.", (), _inverter),
+    NodeType("force_success", "decorator", "SUCCESS when the child fails too (the step was "
+             "tried; the tree goes on).", (), _force_success),
 )
 
 CATALOG: dict[str, NodeType] = {t.kind: t for t in (

@@ -28,9 +28,9 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m executive.demo", description=__doc__.split(
         "\n\n")[1].replace("\n", " "))
     p.add_argument("--world", default="aware_home", help="home (default aware_home)")
-    p.add_argument("--out", default="demo-output", metavar="DIR",
+    p.add_argument("--out", default="out/demo", metavar="DIR",
                    help="report folder; its stores/ and results/ are replaced (default "
-                        "./demo-output)")
+                        "./out/demo)")
     p.add_argument("--jobs", type=int, default=2, help="devices in parallel (default 2)")
     p.add_argument("--seed", type=int, default=0)
     args = p.parse_args(argv)

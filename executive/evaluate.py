@@ -30,7 +30,7 @@ def build_parser():
     p.add_argument("--device", default=None, help="only this device")
     p.add_argument("--out", "--store", dest="out", default=None, metavar="DIR",
                    help="report folder; the stores go in DIR/stores (default: "
-                        "./evaluation-<time>)")
+                        "./out/evaluation-<time>)")
     p.add_argument("--seed", type=int, default=0, help="seed of every random choice")
     p.add_argument("--trials", type=int, default=None,
                    help="test trials per skill (default: 10, 5 for the HRL rocker)")
@@ -43,7 +43,7 @@ def build_parser():
                    help="candidates per capture at execution (default: as --candidates)")
     p.add_argument("--max-visits", type=int, default=100, help="practice visits per device")
     p.add_argument("--labels-per-visit", type=int, default=6)
-    p.add_argument("--heldout", default="2x30", metavar="VIEWSxN",
+    p.add_argument("--heldout", default="3x40", metavar="VIEWSxN",
                    help="held-out set per skill: views × candidates (0x0 skips the curves)")
     p.add_argument("--adapt-trials", type=int, default=20,
                    help="trials per condition of the lifelong-adaptation run (0 skips it)")
@@ -90,7 +90,7 @@ def main(argv: list[str] | None = None) -> int:
     from executive.evaluation.tables import summarise
     cfg = config_from_args(args)
     homes = tuple(args.world or DEFAULT_HOMES)
-    out = Path(args.out or f"evaluation-{time.strftime('%Y%m%d-%H%M%S')}")
+    out = Path(args.out or f"out/evaluation-{time.strftime('%Y%m%d-%H%M%S')}")
     command = "python -m executive.evaluate " + " ".join(
         shlex.quote(a) for a in (sys.argv[1:] if argv is None else argv))
     t0 = time.perf_counter()

@@ -28,7 +28,8 @@ class EvalConfig:
     ``max_tries``: executions per trial at most; ``max_visits``: practice visits at most per
     device; ``tour_attempts``: home-tour attempts before giving up (the executive's default 30
     is too few for drawer.close, which rarely fails near the handed-over point); ``heldout_views`` × ``heldout_candidates``: the labelled held-out set of each skill
-    (labelled by executing the skill); ``adapt_trials``: trials of the lifelong-adaptation run
+    (labelled by executing the skill), its candidates drawn
+    from the skill's search prior with σ × ``heldout_sigma_scale``; ``adapt_trials``: trials of the lifelong-adaptation run
     per condition (0 skips it); ``calibration_offset``: the arm's calibration error it applies
     (base frame, metres); ``baselines``: which of 'open_loop', 'random', 'closest' to run;
     ``pictures``: draw overlays and plots.
@@ -43,8 +44,9 @@ class EvalConfig:
     max_visits: int = 100
     tour_attempts: int = 200
     labels_per_visit: int = 6
-    heldout_views: int = 2
-    heldout_candidates: int = 30
+    heldout_views: int = 3
+    heldout_candidates: int = 40
+    heldout_sigma_scale: float = 0.5
     adapt_trials: int = 20
     adapt_window: int = 10
     calibration_offset: tuple[float, float, float] = (0.0, 0.0, -0.02)

@@ -53,13 +53,17 @@ def labels_to_reach(curve, target: float) -> int | None:
     return None
 
 
-def label_ratio(active, random) -> dict:
-    """Labels the random learner needs for the active learner's accuracy, over the labels the
-    active learner needed: the target is the lower of the two final accuracies, so both curves
-    reach it. A ratio > 1 means active learning needs fewer labels."""
+def label_ratio(active, random, shared: int = 0, chance: float = 0.55) -> dict:
+    """Practice labels the random learner needs for the active learner's accuracy, over the
+    practice labels the active learner needed. The target is the lower of the two final
+    accuracies, so both curves reach it; ``shared`` labels (the common home tour) are not
+    counted. No ratio when the target is about chance (one learner never learned). A ratio > 1
+    means active learning needs fewer labels."""
     if not active or not random:
         return {"target": None, "active": None, "random": None, "ratio": None}
     target = min(active[-1][1], random[-1][1])
     n_active, n_random = labels_to_reach(active, target), labels_to_reach(random, target)
-    ratio = (n_random / n_active) if n_active and n_random else None
+    n_active = None if n_active is None else max(1, n_active - shared)
+    n_random = None if n_random is None else max(1, n_random - shared)
+    ratio = (n_random / n_active) if n_active and n_random and target > chance else None
     return {"target": target, "active": n_active, "random": n_random, "ratio": ratio}

@@ -190,7 +190,8 @@ def evaluate_device(home_name: str, device: str, cfg_dict: dict, out: str) -> di
             for skill in pair:
                 heldout[skill] = heldout_set(session, device, skill, views=cfg.heldout_views,
                                              per_view=cfg.heldout_candidates, seed=seed,
-                                             kind=kind, pair=pair)
+                                             kind=kind, pair=pair,
+                                             sigma_scale=cfg.heldout_sigma_scale)
                 log(f"held-out set {skill}: {heldout[skill].positives} successes of "
                     f"{len(heldout[skill].labels)}")
             result["timing"]["heldout_s"] = time.perf_counter() - t
@@ -230,7 +231,8 @@ def evaluate_device(home_name: str, device: str, cfg_dict: dict, out: str) -> di
         for s in result["curves"]:
             if "random" in result["curves"][s]:
                 result["curves"][s]["ratio"] = curves.label_ratio(
-                    result["curves"][s]["active"], result["curves"][s]["random"])
+                    result["curves"][s]["active"], result["curves"][s]["random"],
+                    shared=result["table1"][s]["tour"])
 
         if cfg.adapt_trials:
             t = time.perf_counter()

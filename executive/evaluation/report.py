@@ -173,9 +173,14 @@ def write_report(out: str | Path, results: list[dict] | None = None, *, command:
               "## Learning curves — held-out balanced accuracy vs labels", "",
               "The held-out set of each skill: fresh views (navigation error included), "
               "candidates from the skill's search prior, each labelled by executing the skill. "
-              "'ratio' = labels the random learner needs to reach the target accuracy (the "
-              "lower of the two final accuracies) / labels the active learner needs.", ""] + \
-        _curves(results) + ["", "## Lifelong adaptation", "",
+              "'ratio' = practice labels (beyond the shared tour) the random learner needs to "
+              "reach the target accuracy (the lower of the two final accuracies) / practice "
+              "labels the active learner needs; none when the target is about chance.", ""] + \
+        _curves(results) + ["", "Mean final held-out balanced accuracy (each learner with "
+                             "its labels): " + ", ".join(
+                                 f"{k} {v:.3f}" for k, v in
+                                 summary.get("final_accuracy_mean", {}).items()) + ".",
+                             "", "## Lifelong adaptation", "",
                             "After training, the arm's calibration is shifted (every tool "
                             "target lands the offset away) and the device is operated again; "
                             "with runtime learning every outcome stays in the store, without "

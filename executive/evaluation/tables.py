@@ -65,6 +65,12 @@ def summarise(results: list[dict]) -> dict:
     ratios = [c["ratio"]["ratio"] for r in results for c in r.get("curves", {}).values()
               if c.get("ratio") and c["ratio"]["ratio"] is not None]
     adapt = [r["adaptation"] for r in results if r.get("adaptation")]
+    finals: dict[str, list[float]] = {}
+    for r in results:
+        for c in r.get("curves", {}).values():
+            for learner in ("active", "random", "closest"):
+                if c.get(learner):
+                    finals.setdefault(learner, []).append(c[learner][-1][1])
     return {
         "skills": len(rows), "devices": len(results),
         "median_examples": statistics.median(totals) if totals else None,
@@ -73,6 +79,7 @@ def summarise(results: list[dict]) -> dict:
         "methods": per_method,
         "label_ratio_median": statistics.median(ratios) if ratios else None,
         "label_ratios": ratios,
+        "final_accuracy_mean": {k: sum(v) / len(v) for k, v in finals.items()},
         "adaptation": [{"device": r["device"], "home": r["home"],
                         "learning": r["adaptation"]["learning"]["recovered_after"],
                         "no_learning": r["adaptation"]["no_learning"]["recovered_after"],

@@ -89,8 +89,11 @@ def label_by_execution(session, device: str, skill: str, points: np.ndarray, *, 
 
 
 def heldout_set(session, device: str, skill: str, *, views: int, per_view: int, seed: int,
-                kind: str, pair) -> LabelledSet:
-    """``views`` fresh views × ``per_view`` candidates, each labelled by executing the skill."""
+                kind: str, pair, sigma_scale: float = 1.0) -> LabelledSet:
+    """``views`` fresh views × ``per_view`` candidates, each labelled by executing the skill.
+
+    Candidates come from the skill's search prior with σ scaled by ``sigma_scale`` (< 1 puts
+    more of them on the device, so the set holds enough successes to score)."""
     from executive.evaluation.config import derive_seed
     info = session.store.device(device)
     raws, labels, view_of = [], [], []
@@ -99,7 +102,8 @@ def heldout_set(session, device: str, skill: str, *, views: int, per_view: int, 
         rng = np.random.default_rng(s)
         new_view(session, device, int(rng.integers(len(info.practice_poses))), s)
         session.world.set_device_state(device, **start_state(kind, pair, skill))
-        view = look(session, device, skill, per_view, rng)
+        sigma = np.asarray(session.registry.get(skill).search_sigma, float) * sigma_scale
+        view = look(session, device, skill, per_view, rng, sigma=tuple(sigma))
         raws.append(view.raw)
         labels.append(label_by_execution(session, device, skill, view.points, kind=kind,
                                          pair=pair))

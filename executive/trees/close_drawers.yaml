@@ -3,5 +3,7 @@ tree:
   sequence:
     memory: true
     children:
-      - operate: {device: white_ikea_drawer, skill: drawer.close, tries: 3}
+      - force_success:
+          child:
+            operate: {device: white_ikea_drawer, skill: drawer.close, tries: 3}
       - operate: {device: dark_brown_drawer, skill: drawer.close, tries: 3}
