@@ -125,8 +125,8 @@ def _tour_one(session, env: BuildEnv, name: str, max_attempts: int,
     _check(result, f"tour of '{name}'")
     if not result.ok:
         counts = progress(session, name).labels
-        raise RobotError(f"tour of '{name}' did not get a success and a failure of each "
-                         f"skill in {max_attempts} attempts: " +
+        raise RobotError(f"tour of '{name}' did not get a success and a failure of its first "
+                         f"skill and a success of its complement in {max_attempts} attempts: " +
                          ", ".join(f"{s} {p}+/{n}-" for s, (n, p) in counts.items()))
     return progress(session, name)
 

@@ -19,7 +19,7 @@ from executive.cli import guard
 __all__ = ["main", "DEMO_ARGS"]
 
 DEMO_ARGS = ["--image-size", "320x240", "--candidates", "600", "--runtime-candidates", "300",
-             "--trials", "5", "--max-visits", "60", "--heldout", "1x20", "--adapt-trials", "10"]
+             "--trials", "10", "--max-visits", "60", "--heldout", "2x30", "--adapt-trials", "10"]
 """The evaluation options of the demo (measured to fit the 15-minute budget; BENCHMARKS.md)."""
 
 

@@ -23,7 +23,10 @@ class Settings:
     cloud point is further than this from the reference does not show the device;
     ``mode_weighting``: how execution picks the mode of the positive candidates — ``"decision"``
     (ours: the KDE weighted by each candidate's SVM decision value, which keeps the mode off the
-    edge of the success region) or ``"none"`` (the paper: an unweighted KDE).
+    edge of the success region) or ``"none"`` (the paper: an unweighted KDE);
+    ``converged_without_failure``: a skill that has succeeded this many times and never failed
+    (an open drawer closes wherever it is pushed) has no boundary to learn and counts as
+    converged; its execution acts nearest the reference.
     """
 
     candidates_practice: int = 3000
@@ -33,4 +36,5 @@ class Settings:
     labels_per_visit: int = 6
     max_reference_offset: float = 0.15
     mode_weighting: str = "decision"
+    converged_without_failure: int = 12
     features: Any = field(default_factory=_default_features)

@@ -153,7 +153,13 @@ def training(env: BuildEnv, device: str, max_visits: int = 100, labels: int = 6,
 def tour(env: BuildEnv, device: str, max_attempts: int = 30, sigma: float = 0.04) -> Seq:
     """Initialization: store the device, drive to its parking pose, capture, fit the PCA basis
     there, sample around the pointer hint (σ = ``sigma``) and run the pair at random candidates
-    until both skills have a success and a failure (FAILURE after ``max_attempts``)."""
+    until the first skill has a success and a failure and its complement a success (FAILURE
+    after ``max_attempts``). The complement's failures are recorded when they happen; some
+    complements hardly ever fail near the hint (an open drawer closes wherever it is pushed),
+    and waiting for one would never end.
+
+    As in the paper, both skills sample around the user's hint — not the complement around the
+    handed-over point, where a drawer always closes and the tour would never see it fail."""
     first, second = env.pair(device)
     one = Seq(f"tour attempt {first}", memory=True, children=[
         SelectPoint(device=device, skill=first, strategy="random"),
@@ -162,12 +168,12 @@ def tour(env: BuildEnv, device: str, max_attempts: int = 30, sigma: float = 0.04
         Selector("swap on success", memory=True, children=[
             Inverter("failed?", Verify(device=device, skill=first)),
             Seq(f"swap to {second}", memory=True, children=[
-                Perceive(device=device, skill=second, reference="handoff", sigma=sigma,
+                Perceive(device=device, skill=second, reference="device", sigma=sigma,
                          purpose="tour"),
                 Retry(f"retry {second} (≤{max_attempts} tries)",
                       attempt(device, second, "random", "tour"), num_failures=max_attempts)])]),
         Labelled(device=device, skill=first),
-        Labelled(device=device, skill=second)])
+        Labelled(device=device, skill=second, negatives=0)])
     return Seq(f"tour {device}", memory=True, children=[
         RegisterDevice(device=device),
         NavToDevice(device=device),

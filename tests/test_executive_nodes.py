@@ -215,3 +215,31 @@ def test_applicable_and_practice_pose_bookkeeping(world):
     assert chosen == [(OFF, 0), (OFF, 1), (OFF, 0)]
     tick(MarkPoseConverged(device=DEVICE, skill=OFF), world)
     assert world["store"].device(DEVICE).converged[OFF] == (True, False)
+
+
+def test_converged_accepts_a_skill_that_never_failed_after_enough_successes(tmp_path):
+    """No classifier can be fit from successes alone; after enough of them the pose is done."""
+    from executive.context import Capture, Context
+    from executive.nodes import Converged
+    from executive.testing import DEVICE, stand_in_handles
+    from learning import Example
+    handles = stand_in_handles(tmp_path / "s.db")
+    try:
+        enough = handles["settings"].converged_without_failure
+        context = Context(origin="practice")
+        context.state(DEVICE, "scripted.off").new_capture(Capture(
+            frame=None, cloud=None, reference=np.zeros(3), indices=np.arange(3),
+            raw_features=np.zeros((3, 4)), features=np.zeros((3, 8))))
+        node = Converged(device=DEVICE, skill="scripted.off")
+        node.setup(context=context, **handles)
+        statuses = []
+        for i in range(enough):
+            node.tick_once()
+            statuses.append(node.status)
+            handles["store"].append(DEVICE, "scripted.off", Example(
+                features=np.zeros(4, np.float32), label=True, point=np.zeros(3), frame_id="f"))
+        node.tick_once()
+        assert set(statuses) == {Status.FAILURE} and node.status == Status.SUCCESS
+        assert "no failure" in node.feedback_message
+    finally:
+        handles["store"].close()

@@ -34,17 +34,18 @@ def leaf_order(tracer):
             if e["status"] in ("SUCCESS", "FAILURE") and "(" in e["node"].rsplit("/", 1)[-1]]
 
 
-def test_tour_runs_the_pair_until_both_skills_have_both_labels(session):
-    """The tour stores the device, fits the basis and gets a success and a failure per skill."""
+def test_tour_runs_the_pair_until_it_has_the_labels_to_start_learning(session):
+    """The tour stores the device, fits the basis, gets a success and a failure of the first
+    skill and a success of its complement."""
     env = BuildEnv(session["home"], session["registry"])
     result, _, tracer = run(session, tour(env, DEVICE), origin="tour")
     assert result.ok
     order = leaf_order(tracer)
     assert order[:3] == ["register_device", "nav_to_device", "perceive"]
     assert order[3:7] == ["select_point", "act", "record", "verify"]
-    for skill in (ON, OFF):
-        neg, pos = session["store"].counts(DEVICE, skill)
-        assert neg >= 1 and pos >= 1
+    neg, pos = session["store"].counts(DEVICE, ON)
+    assert neg >= 1 and pos >= 1
+    assert session["store"].counts(DEVICE, OFF)[1] >= 1
     assert {e.origin for e in session["store"].examples(DEVICE, ON)} == {"tour"}
 
 

@@ -40,6 +40,12 @@ class Converged(ExecutiveNode):
             return self.fail(f"no view of '{device}' to judge convergence on")
         model = self.store.model(device, skill)
         if model is None:
+            neg, pos = self.store.counts(device, skill)
+            enough = self.handles["settings"].converged_without_failure
+            if neg == 0 and pos >= enough:
+                state.converged = True
+                return self.succeed(f"converged: {pos} successes and no failure — nothing to "
+                                    f"tell apart")
             return self.fail("not converged: no classifier yet (needs a success and a failure)")
         untried = [i for i in range(len(state.capture.indices)) if i not in state.tried]
         if not untried:
