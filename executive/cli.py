@@ -45,7 +45,7 @@ def open_from_args(args, *, simulate: bool = True):
     """A Session from the common options."""
     from executive.settings import Settings
     from executive.wiring import open_session
-    settings = Settings()
+    settings = Settings.for_image(args.image_size[0])
     if args.candidates:
         settings.candidates_practice = settings.candidates_runtime = args.candidates
     return open_session(args.world, args.store, seed=args.seed, image_size=args.image_size,

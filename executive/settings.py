@@ -4,7 +4,18 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-__all__ = ["Settings"]
+__all__ = ["Settings", "PAPER_PATCH_SIZES", "patch_sizes_for"]
+
+PAPER_PATCH_SIZES = (41, 81, 161, 321)
+"""The paper's patch windows, in pixels of a 640-pixel-wide image."""
+
+
+def patch_sizes_for(image_width: int) -> tuple[int, ...]:
+    """The paper's windows scaled to ``image_width`` (odd sizes), so that a smaller image sees
+    the same neighbourhood of the device as the paper's 640×480."""
+    if image_width == 640:
+        return PAPER_PATCH_SIZES
+    return tuple(max(3, int(round(s * image_width / 640)) | 1) for s in PAPER_PATCH_SIZES)
 
 
 def _default_features() -> Any:
@@ -38,3 +49,10 @@ class Settings:
     mode_weighting: str = "decision"
     converged_without_failure: int = 12
     features: Any = field(default_factory=_default_features)
+
+    @classmethod
+    def for_image(cls, image_width: int, **overrides: Any) -> "Settings":
+        """The defaults with patch windows scaled to the camera's image width."""
+        from perception.features import PatchFeatures
+        overrides.setdefault("features", PatchFeatures(sizes=patch_sizes_for(image_width)))
+        return cls(**overrides)

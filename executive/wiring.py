@@ -110,7 +110,8 @@ def open_session(world: str | Any = "aware_home", store: str | Path | Any | None
             store.close()
         raise
     session = Session(home=home, store=store, registry=SkillRegistry.discover(),
-                      rng=np.random.default_rng(seed), settings=settings or Settings())
+                      rng=np.random.default_rng(seed),
+                      settings=settings or Settings.for_image(image_size[0]))
     if simulate:
         _import_pybullet_quietly()
         import worlds

@@ -84,14 +84,30 @@ class Perceive(GeneratorNode):
         if len(indices) < 2:
             raise PerceptionError(f"only {len(indices)} candidate point(s) near the reference "
                                   f"of '{device}'")
-        raw = np.asarray(settings.features.compute(frame.rgb, cloud.pixels[indices]))
-        basis = self._basis(device, skill, raw)
+        raw = np.asarray(self._features(device, skill, frame).compute(frame.rgb,
+                                                                      cloud.pixels[indices]))
+        basis = self._basis(device, skill, raw, frame)
         features = None if basis is None else np.asarray(basis.transform(raw))
         chosen = self.context.practice_pose.get(device)
         pose_id = chosen[0] if chosen is not None and purpose == "practice" else None
         return Capture(frame, cloud, reference, np.asarray(indices), raw, features, pose_id)
 
-    def _basis(self, device: str, skill: str, raw: np.ndarray) -> Any:
+    def _features(self, device: str, skill: str, frame) -> Any:
+        """The feature extractor the skill's basis was fitted with (the session's for a new
+        device); a capture of another size than the tour's cannot use that basis."""
+        record = self.store.skill_record(device, skill)
+        if record is None or not record.features:
+            return self.handles["settings"].features
+        from perception.features import PatchFeatures
+        stored = dict(record.features)
+        size = stored.pop("image_size", None)
+        if size is not None and tuple(size) != (frame.width, frame.height):
+            raise StoreError(f"'{skill}' on '{device}' was learned from {size[0]}x{size[1]} "
+                             f"images; this camera gives {frame.width}x{frame.height} — use "
+                             f"--image-size {size[0]}x{size[1]} or another store")
+        return PatchFeatures.from_dict(stored)
+
+    def _basis(self, device: str, skill: str, raw: np.ndarray, frame) -> Any:
         basis = stored_basis(self.store, device, skill)
         if basis is not None or not self.config["fit_basis"]:
             if basis is None:
@@ -105,8 +121,8 @@ class Perceive(GeneratorNode):
         complement = self.handles["registry"].get(skill).complement
         for name in (skill, complement):
             if stored_basis(self.store, device, name) is None:
-                self.store.set_skill(device, name, basis=basis,
-                                     features=settings.features.to_dict())
+                self.store.set_skill(device, name, basis=basis, features={
+                    **settings.features.to_dict(), "image_size": [frame.width, frame.height]})
         return basis
 
     def finish(self, capture: Capture) -> Status:
