@@ -86,3 +86,15 @@ def test_same_seed_same_errors_different_seed_different_errors():
             poses.append(world.true_pose())
     assert poses[0] == poses[1]
     assert poses[0] != poses[2]
+
+
+def test_a_base_left_inside_an_obstacle_margin_backs_out_first():
+    """Navigation error can end inside the inflated margin; the next plan starts by leaving it."""
+    from worlds import load_home
+    from worlds.navigation import plan_path
+    grid = load_home("aware_home").map
+    start = (7.37, 5.60)                       # beside the kitchen counter, inside its margin
+    assert not grid.is_free(*start)
+    path = plan_path(grid, start, (6.00, 5.31))
+    assert path[0] == start and path[-1] == (6.00, 5.31)
+    assert all(grid.is_free(*p) for p in path[1:])

@@ -133,12 +133,32 @@ def plan_path(grid: OccupancyMap, start: Sequence[float], goal: Sequence[float]
     start_cell, goal_cell = grid.cell(sx, sy), grid.cell(gx, gy)
     if not grid.inside(*start_cell):
         raise NavigationError(f"the robot at ({sx:.2f}, {sy:.2f}) is outside the map")
+    lead = []
+    if grid.blocked[start_cell]:
+        # navigation error can leave the base inside an obstacle's inflated margin: back out
+        # to the nearest free cell first (the robot is already there, so the margin is moot)
+        escape = _nearest_free(grid, start_cell, max_distance=2 * grid.robot_radius)
+        if escape is None:
+            raise NavigationError(f"the robot at ({sx:.2f}, {sy:.2f}) is boxed in by obstacles")
+        lead, start_cell = [(sx, sy)], escape
     cells = _astar(grid.blocked, start_cell, goal_cell)
     if cells is None:
         raise NavigationError(f"no collision-free path from ({sx:.2f}, {sy:.2f}) to "
                               f"({gx:.2f}, {gy:.2f})")
-    points = [(sx, sy)] + [grid.center_of(*c) for c in cells[1:-1]] + [(gx, gy)]
-    return _shortcut(grid, points)
+    first = grid.center_of(*cells[0]) if lead else (sx, sy)
+    points = lead + [first] + [grid.center_of(*c) for c in cells[1:-1]] + [(gx, gy)]
+    return lead + _shortcut(grid, points[len(lead):])
+
+
+def _nearest_free(grid: OccupancyMap, cell: tuple[int, int], max_distance: float
+                  ) -> tuple[int, int] | None:
+    """The free cell nearest ``cell`` within ``max_distance`` metres, or None."""
+    free = np.argwhere(~grid.blocked)
+    if free.size == 0:
+        return None
+    d = np.hypot(free[:, 0] - cell[0], free[:, 1] - cell[1]) * grid.resolution
+    best = int(np.argmin(d))
+    return (int(free[best, 0]), int(free[best, 1])) if d[best] <= max_distance else None
 
 
 def _astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int]
