@@ -87,12 +87,15 @@ class Session:
 
 def open_session(world: str | Any = "aware_home", store: str | Path | Any | None = None, *,
                  seed: int = 0, image_size: tuple[int, int] = (640, 480),
-                 settings: Settings | None = None, simulate: bool = True) -> Session:
+                 settings: Settings | None = None, simulate: bool = True,
+                 persist_world: bool = True) -> Session:
     """Open home, registry and store; with ``simulate`` also build the pybullet world.
 
     ``world`` is a home name/path or an already loaded home; ``store`` a path, an open
-    DeviceStore, or None for :func:`default_store_path`. With a store path, the simulated
-    devices' states persist between sessions in ``<store>.<home>.world.json`` beside it.
+    DeviceStore, or None for :func:`default_store_path`. With a store path and
+    ``persist_world``, the simulated devices' states persist between sessions in
+    ``<store>.<home>.world.json`` beside it (an experiment that must start from the home file's
+    states passes ``persist_world=False``).
     """
     from learning.store import DeviceStore
     from skills.registry import SkillRegistry
@@ -117,7 +120,7 @@ def open_session(world: str | Any = "aware_home", store: str | Path | Any | None
         import worlds
         session.world = worlds.SimWorld(home, seed=seed, image_size=image_size)
         session.robot = session.world.robot
-        if path is not None:
+        if path is not None and persist_world:
             session.world_state_path = path.with_name(f"{path.stem}.{home.name}.world.json")
             restore_world_state(session.world, session.world_state_path)
     return session
