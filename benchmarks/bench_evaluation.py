@@ -62,7 +62,8 @@ def to_markdown(s: dict) -> str:
     for name in ("open loop (hint)", "open loop (tour)", "random", "closest"):
         if name in m:
             rows.append((f"{name}: first-try success", _pct(m[name]["first_try"],
-                                                            m[name]["trials"]), "rarely", ""))
+                                                            m[name]["trials"]),
+                         "rarely works" if name.startswith("open loop") else "–", ""))
     ratio = s.get("label_ratio_median")
     rows.append(("random / active labels for equal held-out accuracy (median)",
                  "–" if ratio is None else f"{ratio:.2f} (per skill: "

@@ -108,7 +108,7 @@ def progress(session, device: str) -> DeviceProgress:
                           dict(info.converged))
 
 
-def tour(session, device: str | None = None, *, max_attempts: int = 30,
+def tour(session, device: str | None = None, *, max_attempts: int = 100,
          trace: str | Path | Tracer | None = None) -> list[DeviceProgress]:
     """Home-tour initialization of every tour device (or one); returns what it stored."""
     env = BuildEnv(session.home, session.registry)

@@ -150,7 +150,7 @@ def training(env: BuildEnv, device: str, max_visits: int = 100, labels: int = 6,
         AllPosesConverged(device=device)])
 
 
-def tour(env: BuildEnv, device: str, max_attempts: int = 30, sigma: float = 0.04) -> Seq:
+def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.04) -> Seq:
     """Initialization: store the device, drive to its parking pose, capture, fit the PCA basis
     there, sample around the pointer hint (σ = ``sigma``) and run the pair at random candidates
     until the first skill has a success and a failure and its complement a success (FAILURE
@@ -246,7 +246,7 @@ SUBTREES: dict[str, Subtree] = {s.kind: s for s in (
             lambda env, **c: training(env, **c)),
     Subtree("tour", "Home-tour initialization of one device: store it, fit the PCA basis, run "
             "the pair until each skill has a success and a failure.",
-            (_DEVICE, Param("max_attempts", int, 30, "attempts before giving up", low=1,
+            (_DEVICE, Param("max_attempts", int, 100, "attempts before giving up", low=1,
                             high=1000),
              Param("sigma", float, 0.04, "σ (m) of the spherical prior around the hint",
                    low=0.001, high=0.5)),

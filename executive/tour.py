@@ -14,7 +14,7 @@ def main(argv: list[str] | None = None) -> int:
                        "PCA basis, and run its skill pair until each skill has a success and a "
                        "failure.")
     p.add_argument("--device", default=None, help="only this device")
-    p.add_argument("--max-attempts", type=int, default=30, help="attempts per device (30)")
+    p.add_argument("--max-attempts", type=int, default=100, help="attempts per device (100)")
     args = p.parse_args(argv)
     from executive.api import tour
     session = open_from_args(args)

@@ -38,14 +38,16 @@ def copy_tour(source: DeviceStore, device: str, path: str | Path) -> DeviceStore
 
 
 def train_to_budget(session, device: str, budget: dict[str, int], strategy: str, *,
-                    max_visits: int, on_visit=None, stall_visits: int = 10) -> int:
+                    max_visits: int, on_visit=None, stall_visits: int = 10,
+                    max_faults: int = 3) -> int:
     """Practise with ``strategy`` until every skill holds at least its ``budget`` of labels
     (or ``max_visits``); then trim each skill to exactly its budget. Returns the visits made.
 
     These strategies never converge, so a skill that has its labels is marked converged at
     every practice pose: the round-robin then practises only the skills still short. Training
     also ends when the skills still short gained no label in ``stall_visits`` visits (a learner
-    that cannot make its skill succeed cannot reset the device for the complement)."""
+    that cannot make its skill succeed cannot reset the device for the complement). A robot
+    that navigation leaves stuck is put back at the parking pose, up to ``max_faults`` times."""
     from executive.api import train
     visits = 0
     progress = {"short": -1, "since": 0}
@@ -68,10 +70,19 @@ def train_to_budget(session, device: str, budget: dict[str, int], strategy: str,
                 for pose in range(len(state.converged.get(skill, ()))):
                     session.store.set_pose_converged(device, skill, pose, True)
 
-    try:
-        train(session, device, max_visits=max_visits, strategy=strategy, on_visit=visit)
-    except _BudgetReached:
-        pass
+    from executive.evaluation.worldops import rescue
+    from learning.errors import RobotError
+    for fault in range(max_faults + 1):        # training resumes from the store
+        try:
+            train(session, device, max_visits=max(1, max_visits - visits), strategy=strategy,
+                  on_visit=visit)
+            break
+        except _BudgetReached:
+            break
+        except RobotError:
+            if fault == max_faults:
+                raise
+            rescue(session, device)
     trim_to_budget(session.store, device, budget)
     return visits
 

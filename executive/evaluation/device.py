@@ -9,26 +9,18 @@ from pathlib import Path
 import numpy as np
 
 from executive.evaluation.config import EvalConfig, derive_seed
+from executive.evaluation.worldops import rescue
 from learning.errors import RobotError
 
 __all__ = ["evaluate_device", "make_settings", "result_path"]
-
-PAPER_PATCHES = (41, 81, 161, 321)      # px at 640×480
-
 
 def make_settings(cfg: EvalConfig):
     """The executive's settings for this evaluation; patch windows scale with the image width,
     so a small image sees the same neighbourhood of the device as the paper's 640×480."""
     from executive.settings import Settings
-    from perception.features import PatchFeatures
-    settings = Settings(candidates_practice=cfg.candidates_practice,
-                        candidates_runtime=cfg.candidates_runtime,
-                        labels_per_visit=cfg.labels_per_visit)
-    width = cfg.image_size[0]
-    if width != 640:
-        sizes = tuple(max(3, int(round(s * width / 640)) | 1) for s in PAPER_PATCHES)
-        settings.features = PatchFeatures(sizes=sizes)
-    return settings
+    return Settings.for_image(cfg.image_size[0], candidates_practice=cfg.candidates_practice,
+                              candidates_runtime=cfg.candidates_runtime,
+                              labels_per_visit=cfg.labels_per_visit)
 
 
 def result_path(out: Path, home: str, device: str) -> Path:
@@ -87,10 +79,14 @@ def _pictures(session, device, pair, kind, cfg, out: Path, seed: int) -> list[di
         for which in ("converged", "new_view"):
             s = derive_seed(seed, "picture", device, skill, which)
             rng = np.random.default_rng(s)
-            if which == "new_view":
-                new_view(session, device, int(rng.integers(len(info.practice_poses))), s)
-            else:
-                drive(session.robot, info.parking_pose)
+            try:
+                if which == "new_view":
+                    new_view(session, device, int(rng.integers(len(info.practice_poses))), s)
+                else:
+                    drive(session.robot, info.parking_pose)
+            except RobotError:         # no picture from a view the robot cannot reach
+                rescue(session, device)
+                continue
             session.world.set_device_state(device, **start_state(kind, pair, skill))
             view = look(session, device, skill, cfg.overlay_candidates, rng)
             decision, chosen, _ = classify_view(view, model, record.basis if record else None,
@@ -107,13 +103,23 @@ def _pictures(session, device, pair, kind, cfg, out: Path, seed: int) -> list[di
                      f"{verdict}")
             path = draw_overlay(out / "pictures" / name, view, decision, chosen, title=title)
             pictures.append({"skill": skill, "which": which, "path": f"pictures/{path.name}",
-                             "positive_fraction": float((decision > 0).mean()),
+                             "positive_fraction": (None if decision is None
+                                                   else float((decision > 0).mean())),
                              "chosen_succeeded": verdict.endswith("succeeded")})
     return pictures
 
 
 def evaluate_device(home_name: str, device: str, cfg_dict: dict, out: str) -> dict:
-    """Tour → train → test trials → baselines → learning curves → adaptation for one device."""
+    """Tour → train → test trials → baselines → learning curves → adaptation for one device.
+
+    BLAS runs single-threaded, as in joblib's worker processes, so that a device's numbers do
+    not depend on ``--jobs`` (threaded reductions round differently)."""
+    from threadpoolctl import threadpool_limits
+    with threadpool_limits(limits=1):
+        return _evaluate_device(home_name, device, cfg_dict, out)
+
+
+def _evaluate_device(home_name: str, device: str, cfg_dict: dict, out: str) -> dict:
     from executive.api import tour, train
     from executive.evaluation import baselines, curves, lifelong
     from executive.evaluation.trials import plan_trials, run_open_loop
@@ -128,7 +134,7 @@ def evaluate_device(home_name: str, device: str, cfg_dict: dict, out: str) -> di
     for suffix in ("", "-wal", "-shm"):
         Path(str(active_path) + suffix).unlink(missing_ok=True)
     session = open_session(home_name, active_path, seed=seed, image_size=cfg.image_size,
-                           settings=make_settings(cfg))
+                           settings=make_settings(cfg), persist_world=False)
     result: dict = {"home": home_name, "device": device, "config": cfg.to_dict(), "timing": {}}
     try:
         spec = session.home.devices[device]
@@ -154,7 +160,18 @@ def evaluate_device(home_name: str, device: str, cfg_dict: dict, out: str) -> di
             log(f"practice visit {len(visits)}: {labels}  poses converged "
                 f"{state.poses_done}/{state.poses_total}")
 
-        states = train(session, device, max_visits=cfg.max_visits, on_visit=on_visit)
+        states = None
+        for fault in range(4):                  # training resumes from the store
+            try:
+                states = train(session, device, max_visits=max(1, cfg.max_visits - len(visits)),
+                               on_visit=on_visit)
+                break
+            except RobotError as exc:
+                log(f"practice fault ({exc}); the robot is put back at the parking pose")
+                if fault == 3:
+                    result["error"] = f"practice stopped: {exc}"
+                    return _save(result, out, home_name, device, log)
+                rescue(session, device)
         result["timing"]["train_s"] = time.perf_counter() - t
         state = states[0]
         result["training"] = {"visits": len(visits), "poses_done": state.poses_done,
@@ -212,12 +229,17 @@ def evaluate_device(home_name: str, device: str, cfg_dict: dict, out: str) -> di
             bsession = _sibling(session, bstore)
             bsession.rng = np.random.default_rng(derive_seed(seed, strategy))
             try:
-                bvisits = baselines.train_to_budget(
-                    bsession, device, budget, strategy,
-                    max_visits=max(30, 6 * len(visits)),
-                    on_visit=lambda st, s=strategy: log(
-                        f"{s} practice: " + "  ".join(f"{k} {p}+/{n}-" for k, (n, p)
-                                                       in st.labels.items())))
+                try:
+                    bvisits = baselines.train_to_budget(
+                        bsession, device, budget, strategy,
+                        max_visits=max(30, 6 * len(visits)),
+                        on_visit=lambda st, s=strategy: log(
+                            f"{s} practice: " + "  ".join(f"{k} {p}+/{n}-" for k, (n, p)
+                                                           in st.labels.items())))
+                except RobotError as exc:     # reported; the other baselines go on
+                    log(f"baseline '{strategy}' NOT TRAINED: {exc}")
+                    result["baselines"][strategy] = {"error": str(exc)}
+                    continue
                 counts = {s: _label_counts(bstore, device, s) for s in pair}
                 runs = _trials(bsession, plan, kind=kind, pair=pair, tries=cfg.max_tries,
                                method=strategy, log=log)

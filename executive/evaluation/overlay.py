@@ -13,10 +13,10 @@ def classify_view(view, model, basis, weighting: str = "decision"
                   ) -> tuple[np.ndarray, int | None, str]:
     """Decision values of the view's candidates and the chosen candidate (KDE mode of the
     positives, weighted as the executive's ``mode_weighting`` says, as execution chooses);
-    ``model`` None gives zeros and no choice."""
+    ``model`` None gives no decisions and no choice."""
     from learning import choose_point
     if model is None:
-        return np.zeros(len(view.indices)), None, "no classifier"
+        return None, None, "no classifier"
     X = basis.transform(view.raw) if basis is not None else view.raw
     decision = np.asarray(model.decision_function(X), float)
     index, reason = choose_point(view.points, decision,
@@ -34,7 +34,7 @@ def _crop(pixels: np.ndarray, shape, margin: int = 12) -> tuple[int, int, int, i
     return u0, v0, int(min(w, u0 + side)), int(min(h, v0 + side))
 
 
-def draw_overlay(path: str | Path, view, decision: np.ndarray, chosen: int | None, *,
+def draw_overlay(path: str | Path, view, decision: np.ndarray | None, chosen: int | None, *,
                  title: str) -> Path:
     """Write a two-panel PNG: the whole image with the zoom box, and the zoomed device with
     each candidate as a dot (green: predicted success, red: failure) and the chosen point."""
@@ -44,7 +44,6 @@ def draw_overlay(path: str | Path, view, decision: np.ndarray, chosen: int | Non
     from matplotlib.patches import Rectangle
     rgb, pixels = view.frame.rgb, np.asarray(view.pixels)
     u0, v0, u1, v1 = _crop(pixels, rgb.shape)
-    positive = decision > 0
     fig, (full, zoom) = plt.subplots(1, 2, figsize=(10, 4.6),
                                      gridspec_kw={"width_ratios": [4 / 3, 1]})
     full.imshow(rgb)
@@ -52,10 +51,16 @@ def draw_overlay(path: str | Path, view, decision: np.ndarray, chosen: int | Non
     full.set_title("camera image (zoom box in yellow)", fontsize=9)
     zoom.imshow(rgb[v0:v1, u0:u1], extent=(u0 - 0.5, u1 - 0.5, v1 - 0.5, v0 - 0.5))
     size = max(4.0, 900.0 / max(1, u1 - u0))
-    zoom.scatter(pixels[~positive, 0], pixels[~positive, 1], s=size, c="red", alpha=0.55,
-                 lw=0, label=f"predicted failure ({int((~positive).sum())})")
-    zoom.scatter(pixels[positive, 0], pixels[positive, 1], s=size, c="lime", alpha=0.8,
-                 lw=0, label=f"predicted success ({int(positive.sum())})")
+    if decision is None:            # one class of examples only: nothing to predict with
+        zoom.scatter(pixels[:, 0], pixels[:, 1], s=size, c="silver", alpha=0.7, lw=0,
+                     label=f"candidates ({len(pixels)}): no classifier, the skill has "
+                           f"examples of one class only")
+    else:
+        positive = decision > 0
+        zoom.scatter(pixels[~positive, 0], pixels[~positive, 1], s=size, c="red", alpha=0.55,
+                     lw=0, label=f"predicted failure ({int((~positive).sum())})")
+        zoom.scatter(pixels[positive, 0], pixels[positive, 1], s=size, c="lime", alpha=0.8,
+                     lw=0, label=f"predicted success ({int(positive.sum())})")
     if chosen is not None:
         u, v = pixels[chosen]
         for ax in (full, zoom):
@@ -63,14 +68,16 @@ def draw_overlay(path: str | Path, view, decision: np.ndarray, chosen: int | Non
             ax.scatter([u], [v], s=60, marker="+", c="blue", lw=1.5)
     zoom.set_xlim(u0 - 0.5, u1 - 0.5)
     zoom.set_ylim(v1 - 0.5, v0 - 0.5)
-    zoom.legend(loc="lower center", fontsize=7, framealpha=0.7,
-                bbox_to_anchor=(0.5, -0.2), ncol=2)
+
     zoom.set_title("candidates by the SVM (circle: chosen point)", fontsize=9)
     for ax in (full, zoom):
         ax.set_xticks([])
         ax.set_yticks([])
     fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    handles, labels = zoom.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=8, markerscale=2.5,
+               frameon=False)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=90)

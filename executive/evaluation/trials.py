@@ -11,8 +11,9 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from executive.evaluation.config import derive_seed
-from executive.evaluation.worldops import drive, finish, goal_reached, start_state
+from executive.evaluation.worldops import drive, finish, goal_reached, rescue, start_state
 from executive.nodes.perceive import map_to_base
+from learning.errors import RobotError
 
 __all__ = ["TrialSpec", "TrialResult", "plan_trials", "prepare", "run_trial", "run_open_loop"]
 
@@ -76,16 +77,19 @@ def run_trial(session, spec: TrialSpec, *, kind: str, pair, tries: int, method: 
     """One trial with the learned classifier (``operate``: mode of the positives, retry);
     its data is discarded afterwards unless ``keep``."""
     from executive.api import operate
-    prepare(session, spec, kind, pair)
     try:
+        prepare(session, spec, kind, pair)
         result = operate(session, spec.device, spec.skill, tries=tries, tag=spec.tag)
+        success, n, reason = bool(result.success), int(result.tries), result.reason
+    except RobotError as exc:           # a fault (e.g. no path) is a failed trial, not the end
+        success, n, reason = False, 0, f"fault: {exc}"
+        rescue(session, spec.device)
     finally:
         if not keep:
             session.store.discard(spec.tag)
     truth = session.world.ground_truth(spec.device)
-    return TrialResult(spec.device, spec.skill, spec.index, method, bool(result.success),
-                       int(result.tries), goal_reached(kind, pair, spec.skill, truth),
-                       result.reason)
+    return TrialResult(spec.device, spec.skill, spec.index, method, success, n,
+                       goal_reached(kind, pair, spec.skill, truth), reason)
 
 
 def run_open_loop(session, spec: TrialSpec, *, kind: str, pair, source: str = "hint"
@@ -93,9 +97,15 @@ def run_open_loop(session, spec: TrialSpec, *, kind: str, pair, source: str = "h
     """Open loop: drive to the stored parking pose and act at a stored point, no vision.
     ``source`` 'hint' acts at the pointer hint; 'tour' at the skill's first tour success
     (stored in the base frame of the parking pose the robot believed it stood at)."""
-    prepare(session, spec, kind, pair)
     info = session.store.device(spec.device)
-    drive(session.robot, info.parking_pose)
+    try:
+        prepare(session, spec, kind, pair)
+        drive(session.robot, info.parking_pose)
+    except RobotError as exc:
+        rescue(session, spec.device)
+        truth = session.world.ground_truth(spec.device)
+        return TrialResult(spec.device, spec.skill, spec.index, f"open loop ({source})", False,
+                           0, goal_reached(kind, pair, spec.skill, truth), f"fault: {exc}")
     if source == "tour":
         wins = [e for e in session.store.examples(spec.device, spec.skill, origin="tour")
                 if e.label]

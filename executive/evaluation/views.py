@@ -10,8 +10,9 @@ from typing import Any
 
 import numpy as np
 
-from executive.evaluation.worldops import drive, finish, start_state
+from executive.evaluation.worldops import drive, finish, rescue, start_state
 from executive.nodes.perceive import map_to_base
+from learning.errors import RobotError
 
 __all__ = ["View", "look", "label_by_execution", "heldout_set", "LabelledSet"]
 
@@ -100,7 +101,11 @@ def heldout_set(session, device: str, skill: str, *, views: int, per_view: int, 
     for v in range(views):
         s = derive_seed(seed, "heldout", device, skill, v)
         rng = np.random.default_rng(s)
-        new_view(session, device, int(rng.integers(len(info.practice_poses))), s)
+        try:
+            new_view(session, device, int(rng.integers(len(info.practice_poses))), s)
+        except RobotError:              # this view cannot be reached: the set is smaller
+            rescue(session, device)
+            continue
         session.world.set_device_state(device, **start_state(kind, pair, skill))
         sigma = np.asarray(session.registry.get(skill).search_sigma, float) * sigma_scale
         view = look(session, device, skill, per_view, rng, sigma=tuple(sigma))
@@ -108,4 +113,7 @@ def heldout_set(session, device: str, skill: str, *, views: int, per_view: int, 
         labels.append(label_by_execution(session, device, skill, view.points, kind=kind,
                                          pair=pair))
         view_of.append(np.full(len(view.indices), v))
+    if not raws:
+        return LabelledSet(np.zeros((0, session.settings.features.dim), np.float32),
+                           np.zeros(0, bool), np.zeros(0, int))
     return LabelledSet(np.concatenate(raws), np.concatenate(labels), np.concatenate(view_of))

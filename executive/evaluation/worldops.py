@@ -9,7 +9,7 @@ import numpy as np
 from learning.errors import RobotError
 from skills.robot import MotionResult, Pose2D
 
-__all__ = ["finish", "drive", "start_state", "goal_reached", "MiscalibratedRobot"]
+__all__ = ["finish", "drive", "rescue", "start_state", "goal_reached", "MiscalibratedRobot"]
 
 DRAWER_OPENED = 0.20     # metres: where a drawer.close trial starts (a successful pull's reach)
 
@@ -30,6 +30,12 @@ def drive(robot, pose) -> None:
     if isinstance(result, MotionResult) and not result.reached:
         raise RobotError(f"evaluation: navigation to ({pose.x:.2f}, {pose.y:.2f}) failed: "
                          f"{result.reason}")
+
+
+def rescue(session, device: str) -> None:
+    """Put a robot that navigation left stuck (no collision-free path out) back at the
+    device's parking pose, as a person would push it there (evaluation only)."""
+    session.world.place_robot(Pose2D(*session.store.device(device).parking_pose))
 
 
 def _is_first(pair: tuple[str, str], skill: str) -> bool:
