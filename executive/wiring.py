@@ -95,10 +95,14 @@ def open_session(world: str | Any = "aware_home", store: str | Path | Any | None
     DeviceStore, or None for :func:`default_store_path`. With a store path and
     ``persist_world``, the simulated devices' states persist between sessions in
     ``<store>.<home>.world.json`` beside it (an experiment that must start from the home file's
-    states passes ``persist_world=False``).
+    states passes ``persist_world=False``). Opening a session limits BLAS to one thread for the
+    process: multi-threaded sums differ in the last bits, and the same seed must give the same
+    classifiers and choices.
     """
+    from threadpoolctl import threadpool_limits
     from learning.store import DeviceStore
     from skills.registry import SkillRegistry
+    threadpool_limits(limits=1)   # one BLAS thread: the same seed gives the same SVMs everywhere
     home = load_home(world) if isinstance(world, (str, Path)) else world
     if store is None or isinstance(store, (str, Path)):
         path = Path(store) if store is not None else default_store_path()

@@ -33,3 +33,25 @@ def test_a_store_toured_in_another_home_is_refused(tmp_path):
         open_session("aware_home", path, simulate=False)
     with DeviceStore.open(path) as store:
         assert [d.name for d in store.devices()] == ["rocker_switch"]
+
+
+def _tour_examples(tmp_path, name, seed):
+    from executive.api import tour
+    from executive.settings import Settings
+    settings = Settings.for_image(160, candidates_practice=120, candidates_runtime=120)
+    s = open_session("hrl_lab", tmp_path / f"{name}.sqlite", seed=seed, image_size=(160, 120),
+                     settings=settings)
+    try:
+        tour(s, "rocker_switch")
+        return [(e.label, tuple(np.round(e.point, 6))) for skill in ("rocker.on", "rocker.off")
+                for e in s.store.examples("rocker_switch", skill)]
+    finally:
+        s.close()
+
+
+def test_the_same_seed_gives_the_same_tour(tmp_path):
+    """Two home tours with one seed try the same points with the same outcomes; another seed
+    does not."""
+    first = _tour_examples(tmp_path, "a", seed=5)
+    assert first == _tour_examples(tmp_path, "b", seed=5)
+    assert first != _tour_examples(tmp_path, "c", seed=6)
