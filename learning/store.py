@@ -477,6 +477,16 @@ class DeviceStore:
         by_label = dict(rows)
         return int(by_label.get(0, 0)), int(by_label.get(1, 0))
 
+    def last_success(self, device: str, skills: Iterable[str]) -> str | None:
+        """Which of ``skills`` has the newest successful example on ``device`` (None if none)."""
+        skills = list(skills)
+        if not skills:
+            return None
+        marks = ", ".join("?" * len(skills))
+        rows = self._read(f"SELECT skill FROM examples WHERE device = ? AND label = 1 AND skill "
+                          f"IN ({marks}) ORDER BY id DESC LIMIT 1", (device, *skills))
+        return rows[0][0] if rows else None
+
     def delete_examples(self, ids: Iterable[int]) -> int:
         """Delete examples by id; returns how many were deleted."""
         ids = [int(i) for i in ids]

@@ -114,3 +114,17 @@ def test_runs_and_read_only(tmp_path):
             store.add_run(RunRecord("sw", "up", 13.0, "success"))
     with pytest.raises(StoreError, match="no device store there"):
         DeviceStore.open(tmp_path / "missing.db", read_only=True)
+
+
+def test_last_success_is_the_skill_with_the_newest_positive(tmp_path):
+    """last_success reads the newest successful example among the given skills."""
+    import numpy as np
+    from learning import DeviceStore, Example
+    with DeviceStore.open(tmp_path / "s.sqlite") as store:
+        assert store.last_success("d", ("on", "off")) is None
+        for skill, label in (("on", True), ("off", False), ("off", True), ("on", False)):
+            store.append("d", skill, Example(features=np.zeros(4, np.float32), label=label,
+                                              point=np.zeros(3)))
+        assert store.last_success("d", ("on", "off")) == "off"
+        assert store.last_success("d", ("on",)) == "on"
+        assert store.last_success("other", ("on", "off")) is None

@@ -13,13 +13,7 @@ def last_success(store, context, device: str) -> str | None:
     """The skill that last succeeded on ``device``: this run's knowledge, else the store's."""
     if device in context.last_success:
         return context.last_success[device]
-    info = store.device(device)
-    best, best_id = None, -1
-    for skill in info.skills:
-        for example in store.examples(device, skill):
-            if example.label and example.id is not None and example.id > best_id:
-                best, best_id = skill, example.id
-    return best
+    return store.last_success(device, store.device(device).skills)
 
 
 class Converged(ExecutiveNode):
