@@ -24,7 +24,8 @@ from executive.subtrees import BuildEnv, operate as operate_tree, tour as tour_t
 from executive.subtrees import training as training_tree
 from executive.tracing import Tracer
 from executive.nodes.select import STRATEGIES
-from learning.errors import ConfigError, HomeskillsError, RobotError
+from homeskills.errors import ConfigError, HomeskillsError
+from skills.errors import RobotError
 from skills.params import did_you_mean
 
 __all__ = ["OperateResult", "DeviceProgress", "tour", "train", "operate", "run_file",

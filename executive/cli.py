@@ -5,7 +5,7 @@ import argparse
 import sys
 from typing import Callable
 
-from learning.errors import HomeskillsError
+from homeskills.errors import HomeskillsError
 
 __all__ = ["parser", "guard", "image_size", "open_from_args"]
 

@@ -59,7 +59,7 @@ def build_parser():
 def config_from_args(args):
     """The EvalConfig the options describe."""
     from executive.evaluation import EvalConfig
-    from learning.errors import ConfigError
+    from homeskills.errors import ConfigError
     try:
         views, per_view = (int(v) for v in args.heldout.lower().split("x"))
     except ValueError:

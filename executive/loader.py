@@ -26,7 +26,7 @@ import py_trees
 
 from executive.catalog import CATALOG, NAME_PARAM, NodeType
 from executive.subtrees import SUBTREES, BuildEnv
-from learning.errors import ConfigError, HomeskillsError
+from homeskills.errors import ConfigError, HomeskillsError
 from skills.params import did_you_mean, validate_params
 from skills.yamlsource import LocatedDict, LocatedList, load_located
 

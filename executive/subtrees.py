@@ -17,7 +17,7 @@ from executive.nodes import (Act, AllPosesConverged, AlreadyDone, Applicable, Ch
                              Converged, Labelled, MarkPoseConverged, NavToDevice, NavToPose, Perceive,
                              Practising, Record, RegisterDevice, SelectPoint, Verify)
 from executive.nodes.select import STRATEGIES
-from learning.errors import ConfigError
+from homeskills.errors import ConfigError
 from skills.params import REQUIRED, Param, did_you_mean
 
 __all__ = ["BuildEnv", "Subtree", "SUBTREES", "attempt", "retry_after_failure",

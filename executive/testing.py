@@ -55,7 +55,7 @@ class WallRobot(ScriptedRobot):
 
     def navigate_to(self, pose: Pose2D):
         if self.nav_fails:
-            from learning.errors import NavigationError
+            from skills.errors import NavigationError
             self._record("navigate_to", pose)
             raise NavigationError(f"no path to {pose}")
         return super().navigate_to(pose)

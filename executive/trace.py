@@ -6,7 +6,7 @@ import sys
 from pathlib import Path
 
 from executive.cli import guard, parser
-from learning.errors import ConfigError
+from homeskills.errors import ConfigError
 
 __all__ = ["main", "read_trace", "timeline"]
 

@@ -59,7 +59,7 @@ def search(raw: np.ndarray, labels: np.ndarray, view_of: np.ndarray, *, test_vie
            components: int, seed: int):
     """PCA on the training views, then ``learning.grid_search`` over (C, γ) on the split."""
     from learning import PCABasis, grid_search
-    from learning.errors import HomeskillsError
+    from homeskills.errors import HomeskillsError
     order = np.random.default_rng(seed).permutation(np.unique(view_of))
     test = np.isin(view_of, order[:test_views])
     for name, part in (("training", ~test), ("test", test)):

@@ -1,8 +1,8 @@
 """Learning layer: PCA, balanced SVM, active learning, KDE point choice, the per-device store.
 
 Pure numpy / scipy / scikit-learn / sqlite3; knows nothing of robots or simulators. The public
-names below are imported on first use, so that ``import learning.errors`` (which every layer
-does) does not pay for loading scikit-learn and scipy.
+names below are imported on first use, so that ``import learning.errors`` does not pay for
+loading scikit-learn and scipy.
 """
 from __future__ import annotations
 

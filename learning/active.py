@@ -5,7 +5,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from learning.errors import HomeskillsError
+from homeskills.errors import HomeskillsError
 
 __all__ = ["Pick", "select", "STRATEGIES", "UnknownStrategyError"]
 

@@ -11,7 +11,7 @@ from sklearn.svm import SVC
 from sklearn.utils.validation import check_is_fitted
 from threadpoolctl import ThreadpoolController
 
-from learning.errors import HomeskillsError
+from homeskills.errors import HomeskillsError
 
 __all__ = ["BalancedSVM", "OneClassError", "single_blas_thread"]
 

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from learning.errors import PerceptionError
+from perception.errors import PerceptionError
 from perception.cloud import RegisteredCloud
 
 __all__ = ["sample_candidates", "prior_log_weights"]

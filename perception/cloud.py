@@ -5,7 +5,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from learning.errors import PerceptionError
+from perception.errors import PerceptionError
 from perception.frame import Frame
 
 if TYPE_CHECKING:

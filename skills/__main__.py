@@ -6,7 +6,7 @@ import inspect
 import sys
 from typing import Sequence, TextIO
 
-from learning.errors import HomeskillsError
+from homeskills.errors import HomeskillsError
 from skills.registry import ENTRY_POINT_GROUP, SkillRegistry
 
 

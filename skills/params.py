@@ -5,7 +5,7 @@ import difflib
 from dataclasses import dataclass, field
 from typing import Any, Iterable, Mapping, Sequence
 
-from learning.errors import ConfigError
+from homeskills.errors import ConfigError
 
 __all__ = ["Param", "REQUIRED", "validate_params", "did_you_mean"]
 

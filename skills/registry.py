@@ -17,7 +17,7 @@ import math
 from dataclasses import dataclass
 from typing import Any, Iterable, Iterator, Mapping, NamedTuple, Sequence
 
-from learning.errors import PluginError
+from skills.errors import PluginError
 from skills.api import Skill
 from skills.params import Param, did_you_mean, validate_params
 

@@ -17,7 +17,7 @@ from typing import Any, Callable, Iterator, Mapping
 
 import numpy as np
 
-from learning.errors import ConfigError
+from homeskills.errors import ConfigError
 from perception.frame import Frame
 from skills.api import Outcome, SafeZone, Sensed, Skill, SkillRun, sense
 from skills.params import Param

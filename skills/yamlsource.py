@@ -11,7 +11,7 @@ from typing import Any
 
 import yaml
 
-from learning.errors import ConfigError
+from homeskills.errors import ConfigError
 
 __all__ = ["LocatedDict", "LocatedList", "load_located", "line_of"]
 

@@ -7,7 +7,7 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from learning.errors import ConfigError
+from homeskills.errors import ConfigError
 from worlds.devices import APPEARANCE, MECHANICS, build_device
 from worlds.engine import new_client
 

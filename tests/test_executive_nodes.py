@@ -8,7 +8,8 @@ from executive.nodes import (Act, Applicable, ChoosePracticePose, Converged, Lab
                              MarkPoseConverged, NavToDevice, NavToPose, Perceive, Record,
                              RegisterDevice, SelectPoint, Verify, LEAF_NODES)
 from executive.testing import DEVICE, scripted_pair, stand_in_handles
-from learning.errors import ConfigError, NavigationError
+from homeskills.errors import ConfigError
+from skills.errors import NavigationError
 from skills.api import Outcome
 from skills.registry import SkillRegistry
 

@@ -13,8 +13,8 @@ def test_every_public_name_resolves():
 
 
 def test_errors_module_does_not_load_scikit_learn():
-    """Importing learning.errors (done by every layer) does not load scikit-learn or open3d."""
-    code = ("import sys, learning.errors, perception.frame; "
+    """Importing the error modules (done by every layer) does not load scikit-learn or open3d."""
+    code = ("import sys, homeskills.errors, learning.errors, perception.frame; "
             "print('sklearn' in sys.modules, 'open3d' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                          cwd=Path(__file__).resolve().parents[1]).stdout.split()

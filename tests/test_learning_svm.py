@@ -5,7 +5,7 @@ from sklearn.base import clone
 from sklearn.svm import SVC
 
 from learning import BalancedSVM, OneClassError
-from learning.errors import HomeskillsError
+from homeskills.errors import HomeskillsError
 
 
 def _imbalanced(n=400, seed=0):

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from learning.errors import PerceptionError
+from perception.errors import PerceptionError
 from perception import Frame, RegisteredCloud, project_points
 
 

@@ -7,7 +7,9 @@ from pathlib import Path
 
 import pytest
 
-from learning.errors import ConfigError, PluginError
+from homeskills.errors import ConfigError
+
+from skills.errors import PluginError
 from skills.registry import ENTRY_POINT_GROUP, SkillRegistry
 from skills.testing import TouchOff, TouchOn
 

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from executive.tune import CS, GAMMA_FACTORS, search
-from learning.errors import HomeskillsError
+from homeskills.errors import HomeskillsError
 
 
 def _views(rng, n_views=6, per_view=40, dim=30):

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import worlds
-from learning.errors import ConfigError
+from homeskills.errors import ConfigError
 from worlds.home import HOMES_DIR
 
 AWARE = (HOMES_DIR / "aware_home.yaml").read_text()

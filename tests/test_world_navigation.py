@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import worlds
-from learning.errors import NavigationError
+from skills.errors import NavigationError
 from skills.robot import Pose2D
 from worlds.bench import finish
 from worlds.navigation import NavigationErrorModel, plan_path

@@ -4,7 +4,7 @@ A home file (``worlds/homes/<name>.yaml``) holds the map bounds, floor, walls, r
 ceiling lights, furniture, the devices, the daylight, the occupancy-map settings, the robot's
 start pose and the home tour. :func:`load_home` checks the *whole* file before anything is
 built: an unknown key, a missing field, a wrong type or an out-of-range value raises one
-:class:`~learning.errors.ConfigError` whose message names file, line and key, for instance::
+:class:`~homeskills.errors.ConfigError` whose message names file, line and key, for instance::
 
     aware_home.yaml:42: device 'orange_switch': unknown key 'colour' — did you mean 'color'? (valid: ...)
 
@@ -44,7 +44,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from learning.errors import ConfigError
+from homeskills.errors import ConfigError
 from skills.api import SafeZone
 from skills.params import REQUIRED, did_you_mean
 from skills.robot import Pose2D

@@ -17,7 +17,7 @@ from typing import Iterator, Sequence
 import numpy as np
 from scipy import ndimage
 
-from learning.errors import NavigationError
+from skills.errors import NavigationError
 from skills.robot import Pose2D
 
 __all__ = ["Rect", "OccupancyMap", "NavigationErrorModel", "plan_path", "drive",

@@ -14,7 +14,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from learning.errors import HomeskillsError
+from homeskills.errors import HomeskillsError
 from worlds.home import Home
 
 __all__ = ["main", "device_views", "top_view"]

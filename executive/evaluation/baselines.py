@@ -71,7 +71,7 @@ def train_to_budget(session, device: str, budget: dict[str, int], strategy: str,
                     session.store.set_pose_converged(device, skill, pose, True)
 
     from executive.evaluation.worldops import rescue
-    from learning.errors import RobotError
+    from skills.errors import RobotError
     for fault in range(max_faults + 1):        # training resumes from the store
         try:
             train(session, device, max_visits=max(1, max_visits - visits), strategy=strategy,

@@ -10,7 +10,7 @@ import numpy as np
 
 from executive.evaluation.config import EvalConfig, derive_seed
 from executive.evaluation.worldops import rescue
-from learning.errors import RobotError
+from skills.errors import RobotError
 
 __all__ = ["evaluate_device", "make_settings", "result_path"]
 

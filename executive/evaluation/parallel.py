@@ -18,7 +18,7 @@ def device_jobs(homes, device: str | None = None) -> list[tuple[str, str]]:
     """(home, device) for every tour stop of the homes (or only ``device``, in the homes that
     have it); ConfigError when no home has it."""
     from executive.wiring import load_home
-    from learning.errors import ConfigError
+    from homeskills.errors import ConfigError
     jobs = []
     for name in homes:
         home = load_home(name)
@@ -48,7 +48,7 @@ def _register_cluster_backend(backend: str | None) -> None:
     """Ray's joblib backend must be registered before use; Dask's needs a client (the
     scheduler in ``$DASK_SCHEDULER_ADDRESS``, else a local cluster)."""
     import os
-    from learning.errors import ConfigError
+    from homeskills.errors import ConfigError
     try:
         if backend == "ray":
             from ray.util.joblib import register_ray

@@ -13,7 +13,7 @@ import numpy as np
 from executive.evaluation.config import derive_seed
 from executive.evaluation.worldops import drive, finish, goal_reached, rescue, start_state
 from executive.nodes.perceive import map_to_base
-from learning.errors import RobotError
+from skills.errors import RobotError
 
 __all__ = ["TrialSpec", "TrialResult", "plan_trials", "prepare", "run_trial", "run_open_loop"]
 

@@ -12,7 +12,7 @@ import numpy as np
 
 from executive.evaluation.worldops import drive, finish, rescue, start_state
 from executive.nodes.perceive import map_to_base
-from learning.errors import RobotError
+from skills.errors import RobotError
 
 __all__ = ["View", "look", "label_by_execution", "heldout_set", "LabelledSet"]
 

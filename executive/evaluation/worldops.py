@@ -6,7 +6,7 @@ from typing import Any, Generator
 
 import numpy as np
 
-from learning.errors import RobotError
+from skills.errors import RobotError
 from skills.robot import MotionResult, Pose2D
 
 __all__ = ["finish", "drive", "rescue", "start_state", "goal_reached", "MiscalibratedRobot"]

@@ -6,7 +6,7 @@ from typing import Any, Generator
 import numpy as np
 
 from executive.nodes.base import GeneratorNode, ExecutiveNode, Status
-from learning.errors import HomeskillsError
+from homeskills.errors import HomeskillsError
 from skills.api import Outcome
 from skills.params import REQUIRED, Param
 

@@ -12,7 +12,7 @@ import py_trees
 from py_trees.common import Status
 
 from executive.context import Context
-from learning.errors import HomeskillsError
+from homeskills.errors import HomeskillsError
 from skills.params import Param, validate_params
 
 __all__ = ["ExecutiveNode", "GeneratorNode", "Status", "HANDLES"]

@@ -48,7 +48,7 @@ class NavToPose(_Drive):
             return Pose2D(*map(float, pose))
         chosen = self.context.practice_pose.get(self.config["device"])
         if chosen is None:
-            from learning.errors import HomeskillsError
+            from homeskills.errors import HomeskillsError
             raise HomeskillsError(f"no practice pose was chosen for device "
                                   f"'{self.config['device']}'")
         return chosen[1]

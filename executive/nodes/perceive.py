@@ -7,7 +7,8 @@ import numpy as np
 
 from executive.context import Capture
 from executive.nodes.base import GeneratorNode, Status
-from learning.errors import PerceptionError, StoreError
+from learning.errors import StoreError
+from perception.errors import PerceptionError
 from skills.params import REQUIRED, Param
 
 __all__ = ["Perceive", "map_to_base", "stored_basis"]

@@ -5,7 +5,7 @@ import numpy as np
 
 from executive.nodes.base import ExecutiveNode, Status
 from executive.nodes.conditions import last_success
-from learning.errors import ConfigError
+from homeskills.errors import ConfigError
 from learning.store import DeviceRecord
 from skills.params import REQUIRED, Param, did_you_mean
 from skills.robot import Pose2D

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from learning.errors import ConfigError
+from homeskills.errors import ConfigError
 from worlds.devices.base import Device, coerce
 from worlds.devices.drawer import Drawer, DrawerAppearance, DrawerMechanics
 from worlds.devices.rocker import RockerAppearance, RockerMechanics, RockerSwitch

@@ -14,7 +14,7 @@ import numpy as np
 import pybullet as p
 from scipy.spatial.transform import Rotation
 
-from learning.errors import ConfigError
+from homeskills.errors import ConfigError
 from worlds import meshes, textures
 
 __all__ = ["Device", "DetentSwitch", "coerce", "texture_image", "visual_box", "DevicePlacer",
