@@ -49,6 +49,9 @@ class SkillState:
     tried: set[int] = field(default_factory=set)     # candidate indices labelled from `capture`
     selected: int | None = None                      # candidate index chosen by SelectPoint
     point: np.ndarray | None = None                  # base-frame point the skill acts at
+    decision: np.ndarray | None = None               # (M,) SVM decision of every candidate at
+                                                     # the last selection (None: no classifier)
+    choice_reason: str = ""                          # why SelectPoint chose `selected`
     outcome: Outcome | None = None                   # last outcome of Act
     handoff: np.ndarray | None = None                # next_point given by the complement's success
     tries: int = 0                                   # Act executions since the last Perceive
@@ -58,6 +61,7 @@ class SkillState:
     def new_capture(self, capture: Capture) -> None:
         """Forget the previous view's selection state; keep nothing that belonged to it."""
         self.capture, self.tried, self.selected, self.point = capture, set(), None, None
+        self.decision, self.choice_reason = None, ""
         self.outcome, self.tries, self.labels, self.converged = None, 0, 0, False
 
 

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from homeskills.errors import HomeskillsError
+from homeskills.plugins import PluginError
 
 __all__ = ["RobotError", "NavigationError", "PluginError"]
 
@@ -12,7 +13,3 @@ class RobotError(HomeskillsError):
 
 class NavigationError(RobotError):
     """The base could not reach the goal pose."""
-
-
-class PluginError(HomeskillsError):
-    """A plugin (skill, device kind, strategy, node, robot) is missing, broken or malformed."""

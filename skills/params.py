@@ -1,11 +1,11 @@
 """Declared parameters: what a skill or a tree node accepts, checked before anything runs."""
 from __future__ import annotations
 
-import difflib
 from dataclasses import dataclass, field
 from typing import Any, Iterable, Mapping, Sequence
 
 from homeskills.errors import ConfigError
+from homeskills.plugins import did_you_mean
 
 __all__ = ["Param", "REQUIRED", "validate_params", "did_you_mean"]
 
@@ -68,12 +68,6 @@ class Param:
         if self.choices is not None:
             rng = f", one of {', '.join(map(repr, self.choices))}"
         return f"{self.name} ({self.type_name}, {default}{rng}): {self.description}"
-
-
-def did_you_mean(word: str, valid: Iterable[str]) -> str:
-    """`` — did you mean 'x'?`` for the closest valid name, or an empty string."""
-    close = difflib.get_close_matches(word, list(valid), n=1, cutoff=0.6)
-    return f" — did you mean '{close[0]}'?" if close else ""
 
 
 def validate_params(declared: Sequence[Param], given: Mapping[str, Any], *, owner: str,

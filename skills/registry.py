@@ -11,21 +11,19 @@ The registry is testable without installing anything: pass it any iterable of
 """
 from __future__ import annotations
 
-import importlib.metadata as metadata
 import inspect
 import math
-from dataclasses import dataclass
-from typing import Any, Iterable, Iterator, Mapping, NamedTuple, Sequence
+from typing import Any, Iterable, Mapping, NamedTuple, Sequence
 
-from skills.errors import PluginError
+from homeskills.plugins import (BrokenPlugin, PluginRegistry, PluginSource, describe_object,
+                                did_you_mean)
 from skills.api import Skill
-from skills.params import Param, did_you_mean, validate_params
+from skills.params import Param, validate_params
 
 __all__ = ["ENTRY_POINT_GROUP", "SkillRegistry", "BrokenPlugin", "PluginSource", "SkillPair",
            "skill_problems"]
 
 ENTRY_POINT_GROUP = "homeskills.skills"
-_HOME_DISTRIBUTION = "homeskills"          # the built-ins win a name clash with a third party
 
 
 class SkillPair(NamedTuple):
@@ -35,54 +33,6 @@ class SkillPair(NamedTuple):
     complement: str
 
 
-@dataclass(frozen=True)
-class PluginSource:
-    """Where a skill came from: its distribution, that distribution's version, its entry point."""
-
-    distribution: str        # "homeskills", or "(not installed)" for a hand-made entry point
-    version: str             # "" when unknown
-    entry_point: str         # "rocker.on = skills.builtin.rocker:RockerOn"
-
-    def __str__(self) -> str:
-        return f"{self.distribution} {self.version}".strip()
-
-
-@dataclass(frozen=True)
-class BrokenPlugin:
-    """An entry point that could not be used, and why."""
-
-    entry_point: str         # "name = module:attr"
-    dist: str                # "homeskills 0.1.0"
-    expected: str            # what the contract asks for
-    found: str               # what the plugin had instead
-
-    @property
-    def name(self) -> str:
-        """The entry point's name (the skill name it claimed)."""
-        return self.entry_point.split("=", 1)[0].strip()
-
-    @property
-    def reason(self) -> str:
-        return f"expected {self.expected}; found {self.found}"
-
-    def __str__(self) -> str:
-        return f"{self.entry_point} [{self.dist}]: {self.reason}"
-
-
-@dataclass(frozen=True)
-class _Loaded:
-    cls: type[Skill]
-    source: PluginSource
-
-
-def _describe(obj: Any) -> str:
-    if inspect.isclass(obj):
-        return f"class {obj.__module__}.{obj.__qualname__}"
-    if inspect.ismodule(obj):
-        return f"module {obj.__name__}"
-    return f"{type(obj).__name__} {obj!r}"[:120]
-
-
 def skill_problems(cls: Any) -> list[tuple[str, str]]:
     """What is wrong with ``cls`` as a skill class, on its own: ``[(expected, found), ...]``.
 
@@ -90,7 +40,7 @@ def skill_problems(cls: Any) -> list[tuple[str, str]]:
     ``search_sigma``, ``max_ticks``, ``parameters``); pairing is the registry's job.
     """
     if not (inspect.isclass(cls) and issubclass(cls, Skill)):
-        return [("a subclass of skills.Skill", _describe(cls))]
+        return [("a subclass of skills.Skill", describe_object(cls))]
     problems: list[tuple[str, str]] = []
     if inspect.isabstract(cls):
         missing = ", ".join(sorted(getattr(cls, "__abstractmethods__", ())))
@@ -126,157 +76,50 @@ def _is_sigma(sigma: Any) -> bool:
     return len(values) == 3 and all(math.isfinite(v) and v > 0 for v in values)
 
 
-def _entry_point_text(ep: metadata.EntryPoint) -> str:
-    return f"{ep.name} = {ep.value}"
-
-
-def _source_of(ep: metadata.EntryPoint) -> PluginSource:
-    dist = getattr(ep, "dist", None)
-    if dist is None:
-        return PluginSource("(not installed)", "", _entry_point_text(ep))
-    try:                                  # a damaged METADATA file must not stop discovery
-        name, version = dist.metadata["Name"], dist.version
-    except Exception:
-        name, version = None, None
-    return PluginSource(name or "(unknown distribution)", version or "", _entry_point_text(ep))
-
-
-def _discovery_order(ep: metadata.EntryPoint) -> tuple[int, str, str]:
-    """Built-ins first, then third parties by distribution and name: stable across installs."""
-    dist = _source_of(ep).distribution
-    return (0 if dist == _HOME_DISTRIBUTION else 1, dist, ep.name)
-
-
-class SkillRegistry:
+class SkillRegistry(PluginRegistry[type[Skill]]):
     """The skills available to this process, by name.
 
     ``SkillRegistry.discover()`` reads the installed entry points; ``SkillRegistry(eps)`` uses the
-    entry points given (for tests, or to restrict what a process may run).
+    entry points given (for tests, or to restrict what a process may run). A skill whose
+    complement is missing, broken or does not point back is reported broken too.
     """
 
-    def __init__(self, entry_points: Iterable[metadata.EntryPoint] = ()):
-        self._skills: dict[str, _Loaded] = {}
-        self._broken: list[BrokenPlugin] = []
-        self._load_all(sorted(entry_points, key=_discovery_order))
-        self._drop_unpaired()
+    kind = "skill"
+    group = ENTRY_POINT_GROUP
 
-    @classmethod
-    def discover(cls, group: str = ENTRY_POINT_GROUP) -> "SkillRegistry":
-        """Load every skill installed in the entry-point ``group``."""
-        return cls(metadata.entry_points(group=group))
+    def problems(self, obj: Any) -> list[tuple[str, str]]:
+        return skill_problems(obj)
 
     @classmethod
     def from_classes(cls, skill_classes: Iterable[type[Skill]]) -> "SkillRegistry":
         """A registry of classes already in hand (scripted skills in tests), checked alike."""
-        registry = cls(())
-        for skill_cls in skill_classes:
-            name = getattr(skill_cls, "name", None)
-            where = f"{getattr(skill_cls, '__module__', '?')}:{getattr(skill_cls, '__qualname__', '?')}"
-            source = PluginSource("(in process)", "", f"{name} = {where}")
-            registry._add(str(name), skill_cls, source)
-        registry._drop_unpaired()
-        return registry
+        return cls.from_objects(skill_classes)
 
-    # --- loading --------------------------------------------------------------------------------
-    def _load_all(self, entry_points: Sequence[metadata.EntryPoint]) -> None:
-        seen: set[tuple[str, str, str]] = set()
-        for ep in entry_points:
-            source = _source_of(ep)
-            key = (ep.name, ep.value, source.distribution)
-            if key in seen:          # the same distribution found twice on sys.path
-                continue
-            seen.add(key)
-            try:
-                obj = ep.load()
-            except (Exception, SystemExit) as exc:   # a plugin's import must not end the process
-                self._report(source, f"'{ep.value}' importable",
-                             f"{type(exc).__name__}: {exc}".strip().rstrip(":"))
-                continue
-            self._add(ep.name, obj, source)
-
-    def _add(self, claimed_name: str, obj: Any, source: PluginSource) -> None:
-        problems = skill_problems(obj)
-        if problems:
-            for expected, found in problems:
-                self._report(source, expected, found)
-            return
-        if obj.name != claimed_name:
-            self._report(source, f"class attribute name == entry-point name '{claimed_name}'",
-                         f"name = {obj.name!r}")
-            return
-        if obj.name in self._skills:
-            first = self._skills[obj.name].source
-            self._report(source, f"a unique skill name '{obj.name}'",
-                         f"'{obj.name}' already registered by {first.entry_point} [{first}]")
-            return
-        self._skills[obj.name] = _Loaded(obj, source)
-
-    def _drop_unpaired(self) -> None:
+    def _after_loading(self) -> None:
         """Remove skills whose complement is missing or does not point back, until none is left."""
         changed = True
         while changed:
             changed = False
-            for name, loaded in list(self._skills.items()):
-                complement = loaded.cls.complement
-                problem = self._pairing_problem(name, complement)
+            for name, cls in self.items():
+                problem = self._pairing_problem(name, cls.complement)
                 if problem is not None:
-                    del self._skills[name]
-                    self._report(loaded.source, *problem)
+                    self._remove(name, *problem)
                     changed = True
 
     def _pairing_problem(self, name: str, complement: str) -> tuple[str, str] | None:
-        if complement not in self._skills:
-            broken = [b for b in self._broken if b.name == complement]
+        if complement not in self:
+            broken = [b for b in self.broken if b.name == complement]
             if broken:
                 found = f"'{complement}' is a broken plugin ({broken[0].reason})"
             else:
-                found = (f"no skill '{complement}'{did_you_mean(complement, self._skills)} "
-                         f"(registered: {', '.join(sorted(self._skills)) or 'none'})")
+                found = (f"no skill '{complement}'{did_you_mean(complement, self.names())} "
+                         f"(registered: {', '.join(self.names()) or 'none'})")
             return f"complement '{complement}' registered", found
-        back = self._skills[complement].cls.complement
+        back = self.get(complement).complement
         if back != name:
             return (f"the complement of '{complement}' to be '{name}'",
                     f"'{complement}'.complement = '{back}'")
         return None
-
-    def _report(self, source: PluginSource, expected: str, found: str) -> None:
-        self._broken.append(BrokenPlugin(source.entry_point, str(source) or source.distribution,
-                                         expected, found))
-
-    # --- queries --------------------------------------------------------------------------------
-    @property
-    def broken(self) -> list[BrokenPlugin]:
-        """The plugins that could not be used, one entry per problem, in discovery order."""
-        return list(self._broken)
-
-    def names(self) -> list[str]:
-        """Every usable skill name, sorted."""
-        return sorted(self._skills)
-
-    def __contains__(self, name: object) -> bool:
-        return name in self._skills
-
-    def __iter__(self) -> Iterator[str]:
-        return iter(self.names())
-
-    def __len__(self) -> int:
-        return len(self._skills)
-
-    def __repr__(self) -> str:
-        return f"SkillRegistry({len(self._skills)} skills, {len(self._broken)} broken)"
-
-    def get(self, name: str) -> type[Skill]:
-        """The skill class registered as ``name``; ``PluginError`` saying what exists if none."""
-        loaded = self._skills.get(name)
-        if loaded is not None:
-            return loaded.cls
-        reasons = [b.reason for b in self._broken if b.name == name]
-        if reasons:
-            raise PluginError(f"skill '{name}' is installed but broken: {'; '.join(reasons)}")
-        valid = ", ".join(self.names()) or "none"
-        known = set(self._skills) | {b.name for b in self._broken}
-        raise PluginError(f"no skill named '{name}'{did_you_mean(name, known)} "
-                          f"(registered skills: {valid})")
 
     def pair(self, name: str) -> SkillPair:
         """``(name, complement)`` for a registered skill."""
@@ -284,7 +127,7 @@ class SkillRegistry:
 
     def pairs(self) -> list[SkillPair]:
         """Every complementary pair once, each written with its alphabetically first member."""
-        return sorted({SkillPair(*sorted((n, self._skills[n].cls.complement))) for n in self._skills})
+        return sorted({SkillPair(*sorted((n, cls.complement))) for n, cls in self.items()})
 
     def create(self, name: str, **params: Any) -> Skill:
         """A new instance of skill ``name``; bad ``params`` raise ``ConfigError`` naming them."""
@@ -298,8 +141,3 @@ class SkillRegistry:
         cls = self.get(name)
         return validate_params(cls.parameters, params, owner=f"skill '{name}'", path=path,
                                lines=lines, line=line)
-
-    def source(self, name: str) -> PluginSource:
-        """Which distribution (and version, and entry point) provided skill ``name``."""
-        self.get(name)
-        return self._skills[name].source

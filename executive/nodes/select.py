@@ -48,6 +48,8 @@ class SelectPoint(ExecutiveNode):
         if strategy in LEARNING_STRATEGIES and self.context.strategy:
             strategy = self.context.strategy
         model = self.store.model(device, skill)
+        state.decision = (None if model is None or capture.features is None
+                          else np.asarray(model.decision_function(capture.features), float))
         if model is None or capture.features is None:
             choice, reason = self._without_model(strategy, capture, untried)
         elif strategy == "mode":
@@ -58,6 +60,7 @@ class SelectPoint(ExecutiveNode):
                 return self.fail(reason)
         state.selected = int(choice)
         state.point = np.asarray(capture.points[choice], float)
+        state.choice_reason = reason
         return self.succeed(f"candidate {choice} at {np.round(state.point, 3).tolist()}: {reason}")
 
     def _without_model(self, strategy, capture, untried):
