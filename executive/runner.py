@@ -30,7 +30,7 @@ class RunResult:
 
 
 def run_tree(root: py_trees.behaviour.Behaviour, *, robot: Any = None, store: Any = None,
-             registry: Any = None, home: Any = None, rng: Any = None,
+             models: Any = None, registry: Any = None, home: Any = None, rng: Any = None,
              context: Context | None = None, settings: Settings | None = None,
              tracer: Tracer | None = None, max_ticks: int = 1_000_000) -> RunResult:
     """Set the tree up with the handles and tick it until it ends, a node reports a fault,
@@ -38,7 +38,10 @@ def run_tree(root: py_trees.behaviour.Behaviour, *, robot: Any = None, store: An
     arm); examples recorded so far are already committed."""
     context = context if context is not None else Context()
     tree = py_trees.trees.BehaviourTree(root)
-    tree.setup(robot=robot, store=store, registry=registry, home=home, rng=rng, trace=tracer,
+    if models is None and store is not None:
+        from learning.models import SkillModels
+        models = SkillModels(store)
+    tree.setup(robot=robot, store=store, models=models, registry=registry, home=home, rng=rng, trace=tracer,
                context=context, settings=settings or Settings())
     ticks = 0
     try:

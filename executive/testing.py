@@ -115,11 +115,14 @@ def stand_in_handles(store_path: str | os.PathLike, *, seed: int = 0,
     """The handles a tree is set up with, on the stand-in world, with small settings for tests.
 
     ``robot`` (a :class:`WallRobot`), ``store`` (opened at ``store_path``; the caller closes it),
+    ``models`` (the classifiers fitted from that store),
     ``registry`` (of ``skills``, by default :func:`scripted_pair`), ``home``, ``rng`` (seeded by
     ``seed``) and ``settings`` (40 candidates, 8 PCA components, small patch features).
     """
+    from learning.models import SkillModels
     pair = skills if skills is not None else scripted_pair()
-    return dict(robot=WallRobot(), store=DeviceStore.open(store_path),
+    store = DeviceStore.open(store_path)
+    return dict(robot=WallRobot(), store=store, models=SkillModels(store),
                 registry=SkillRegistry.from_classes(pair), home=stand_in_home(),
                 rng=np.random.default_rng(seed),
                 settings=Settings(candidates_practice=40, candidates_runtime=40, pca_components=8,

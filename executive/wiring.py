@@ -67,10 +67,21 @@ class Session:
     settings: Settings = field(default_factory=Settings)
     world: Any = None
     robot: Any = None
+    _models: Any = field(default=None, repr=False)
+
+    @property
+    def models(self) -> Any:
+        """The classifiers fitted from ``store`` (a ``learning.models.SkillModels``, kept for the
+        session so that a fit is reused until the examples change)."""
+        if self._models is None or self._models.store is not self.store:
+            from learning.models import SkillModels
+            self._models = SkillModels(self.store)
+        return self._models
 
     def handles(self) -> dict[str, Any]:
-        return dict(robot=self.robot, store=self.store, registry=self.registry, home=self.home,
-                    rng=self.rng, settings=self.settings)
+        return dict(robot=self.robot, store=self.store, models=self.models,
+                    registry=self.registry, home=self.home, rng=self.rng,
+                    settings=self.settings)
 
     world_state_path: Path | None = None
 

@@ -15,6 +15,7 @@ _EXPORTS = {
     "UnknownStrategyError": "learning.active",
     "choose_point": "learning.choice",
     "grid_search": "learning.hyperparams", "GridResult": "learning.hyperparams",
+    "SkillModels": "learning.models",
     "DeviceStore": "learning.store", "DeviceRecord": "learning.store",
     "SkillRecord": "learning.store", "Example": "learning.store", "RunRecord": "learning.store",
     "ORIGINS": "learning.store",

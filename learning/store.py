@@ -2,8 +2,8 @@
 
 What is in it: devices (the home tour's output and per-pose convergence), skills (PCA basis,
 SVM hyperparameters, feature settings), examples (one per tried point: features, label, 3D point,
-where it came from) and runs (what was executed and how it went). The examples are the truth; the
-SVM returned by :meth:`DeviceStore.model` is refit from them and only cached.
+where it came from) and runs (what was executed and how it went). The examples are the truth; a
+classifier is fitted from them by :class:`learning.models.SkillModels` and only cached there.
 
 Arrays are stored as ``.npy`` bytes and loaded with ``allow_pickle=False``, metadata as JSON, so a
 store file from elsewhere cannot run code. Every write is its own transaction, committed (and, with
@@ -24,7 +24,6 @@ import numpy as np
 
 from learning.errors import StoreError
 from learning.pca import PCABasis
-from learning.svm import BalancedSVM
 
 __all__ = ["DeviceStore", "DeviceRecord", "SkillRecord", "Example", "RunRecord", "ORIGINS",
            "SCHEMA_VERSION", "MAGIC", "APPLICATION_ID"]
@@ -173,7 +172,6 @@ class DeviceStore:
         self._conn = conn
         self.path = path
         self.read_only = read_only
-        self._models: dict[tuple[str, str], tuple[tuple, BalancedSVM | None]] = {}
 
     # ---------------------------------------------------------------- opening and closing
     @classmethod
@@ -504,50 +502,27 @@ class DeviceStore:
             sql, args = sql + " AND skill = ?", args + [skill]
         return self._write(lambda conn: conn.execute(sql, args).rowcount)
 
-    def model(self, device: str, skill: str) -> BalancedSVM | None:
-        """A BalancedSVM fitted on all examples of (device, skill), or None without both classes.
-
-        Features are projected with the skill's stored PCA basis (used as they are when no basis
-        is stored), the SVM takes the stored hyperparameters. The fit is cached until the
-        examples or the skill record change; the examples stay the truth.
-        """
+    def example_arrays(self, device: str, skill: str) -> tuple[np.ndarray, np.ndarray]:
+        """Raw features (n, D) float32 and labels (n,) int of (device, skill), in insertion
+        order, read in one snapshot (what a classifier is fitted on)."""
         with self._snapshot():
-            key = self._model_key(device, skill)
-            cached = self._models.get((device, skill))
-            if cached is not None and cached[0] == key:
-                return cached[1]
-            count, _, n_pos, _ = key
-            if not 0 < n_pos < count:
-                self._models[(device, skill)] = (key, None)
-                return None
-            record = self.skill_record(device, skill)
             rows = self._read("SELECT features, label FROM examples WHERE device = ? AND "
                               "skill = ? ORDER BY id", (device, skill))
-        X = np.stack([_npy_load(f) for f, _ in rows])
-        y = np.array([lab for _, lab in rows], dtype=np.int64)
-        if record is not None and record.basis is not None:
-            if X.shape[1] != record.basis.n_features_in_:
-                raise StoreError(f"{self.path}: examples of {device}/{skill} have "
-                                 f"{X.shape[1]} features but its PCA basis expects "
-                                 f"{record.basis.n_features_in_}")
-            X = record.basis.transform(X)
-        hyperparams = dict(record.hyperparams) if record is not None else {}
-        try:
-            svm = BalancedSVM(**hyperparams)
-        except TypeError as e:
-            raise StoreError(f"{self.path}: stored hyperparameters of {device}/{skill} "
-                             f"{hyperparams} do not fit BalancedSVM: {e}") from e
-        svm.fit(X, y)
-        self._models[(device, skill)] = (key, svm)
-        return svm
+        if not rows:
+            return np.zeros((0, 0), np.float32), np.zeros(0, np.int64)
+        X = np.stack([_npy_load(f) for f, _ in rows]).astype(np.float32, copy=False)
+        return X, np.array([lab for _, lab in rows], dtype=np.int64)
 
-    def _model_key(self, device: str, skill: str) -> tuple:
-        count, max_id, n_pos = self._read(
-            "SELECT count(*), coalesce(max(id), 0), coalesce(sum(label), 0) FROM examples "
-            "WHERE device = ? AND skill = ?", (device, skill))[0]
-        version = self._read("SELECT version FROM skills WHERE device = ? AND skill = ?",
-                             (device, skill))
-        return count, max_id, n_pos, version[0][0] if version else -1
+    def state_key(self, device: str, skill: str) -> tuple:
+        """Changes whenever the examples or the skill record of (device, skill) change:
+        (count, newest id, positives, skill record version)."""
+        with self._snapshot():
+            count, max_id, n_pos = self._read(
+                "SELECT count(*), coalesce(max(id), 0), coalesce(sum(label), 0) FROM examples "
+                "WHERE device = ? AND skill = ?", (device, skill))[0]
+            version = self._read("SELECT version FROM skills WHERE device = ? AND skill = ?",
+                                 (device, skill))
+        return int(count), int(max_id), int(n_pos), int(version[0][0]) if version else -1
 
     # ---------------------------------------------------------------- runs
     def add_run(self, run: RunRecord) -> int:

@@ -184,7 +184,7 @@ def test_record_appends_once_and_refits(world):
     assert [e.label for e in examples] == [True, False]
     assert {e.origin for e in examples} == {"practice"} and examples[0].tag == "trial-7"
     assert np.allclose(examples[1].point, state.capture.points[1])
-    assert world["store"].model(DEVICE, ON) is not None
+    assert world["models"].get(DEVICE, ON) is not None
     assert tick(Labelled(device=DEVICE, skill=ON), world)[0] == Status.SUCCESS
     assert tick(Labelled(device=DEVICE, skill=OFF), world)[0] == Status.FAILURE
 

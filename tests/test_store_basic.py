@@ -63,41 +63,6 @@ def test_examples_round_trip_filter_and_discard(tmp_path):
             store.append("sw", "up", Example(np.zeros(20), 1, np.zeros(3), origin="bogus"))
 
 
-def test_model_refits_from_examples_with_the_stored_basis(tmp_path):
-    """model() is None until both classes exist, projects with the basis, and caches by count."""
-    examples = _examples(40)
-    X = np.stack([e.features for e in examples])
-    y = np.array([e.label for e in examples], dtype=int)
-    basis = PCABasis(5).fit(X)
-    with DeviceStore.open(tmp_path / "s.db") as store:
-        store.set_skill("sw", "up", basis=basis, hyperparams={"C": 2.0, "gamma": 0.1},
-                        features={"sizes": [41, 81], "out": 31})
-        negatives = [e for e in examples if not e.label]
-        store.append("sw", "up", negatives[0])
-        assert store.model("sw", "up") is None
-        for e in examples:
-            if e is not negatives[0]:
-                store.append("sw", "up", e)
-        model = store.model("sw", "up")
-        assert model is store.model("sw", "up")                       # cached
-        order = [negatives[0]] + [e for e in examples if e is not negatives[0]]
-        Xo = np.stack([e.features for e in order])
-        yo = np.array([e.label for e in order], dtype=int)
-        ref = BalancedSVM(C=2.0, gamma=0.1).fit(basis.transform(Xo), yo)
-        Z = basis.transform(X)
-        assert np.allclose(model.decision_function(Z), ref.decision_function(Z))
-        assert store.counts("sw", "up") == (int((y == 0).sum()), int(y.sum()))
-        store.append("sw", "up", examples[0])
-        assert store.model("sw", "up") is not model                   # new example, new fit
-        refit = store.model("sw", "up")
-        store.set_skill("sw", "up", hyperparams={"C": 5.0, "gamma": 0.1})
-        assert store.model("sw", "up").C == 5.0 and store.model("sw", "up") is not refit
-        record = store.skill_record("sw", "up")
-        assert record.features == {"sizes": [41, 81], "out": 31}
-        assert np.allclose(record.basis.transform(X), Z, atol=1e-6)
-        assert store.skill_record("sw", "down") is None
-
-
 def test_runs_and_read_only(tmp_path):
     """Runs read back with their JSON reason; a read-only store reads but refuses writes."""
     path = tmp_path / "s.db"

@@ -75,7 +75,7 @@ def _pictures(session, device, pair, kind, cfg, out: Path, seed: int) -> list[di
     pictures = []
     for skill in pair:
         record = session.store.skill_record(device, skill)
-        model = session.store.model(device, skill)
+        model = session.models.get(device, skill)
         for which in ("converged", "new_view"):
             s = derive_seed(seed, "picture", device, skill, which)
             rng = np.random.default_rng(s)

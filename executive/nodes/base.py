@@ -17,7 +17,7 @@ from skills.params import Param, validate_params
 
 __all__ = ["ExecutiveNode", "GeneratorNode", "Status", "HANDLES"]
 
-HANDLES = ("robot", "store", "registry", "home", "rng", "trace", "context", "settings")
+HANDLES = ("robot", "store", "models", "registry", "home", "rng", "trace", "context", "settings")
 """The keyword arguments ``tree.setup(...)`` passes to every node."""
 
 
@@ -63,6 +63,15 @@ class ExecutiveNode(py_trees.behaviour.Behaviour):
     @property
     def store(self):
         return self.handles["store"]
+
+    @property
+    def models(self):
+        """The classifiers fitted from the store's examples (``learning.models.SkillModels``)."""
+        models = self.handles.get("models")
+        if models is None and self.store is not None:
+            from learning.models import SkillModels
+            models = self.handles["models"] = SkillModels(self.store)
+        return models
 
     def update(self) -> Status:
         try:

@@ -32,7 +32,7 @@ class Converged(ExecutiveNode):
         state = self.context.state(device, skill)
         if state.capture is None or state.capture.features is None:
             return self.fail(f"no view of '{device}' to judge convergence on")
-        model = self.store.model(device, skill)
+        model = self.models.get(device, skill)
         if model is None:
             neg, pos = self.store.counts(device, skill)
             enough = self.handles["settings"].converged_without_failure

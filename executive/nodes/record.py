@@ -46,7 +46,7 @@ class Record(ExecutiveNode):
                                  "origin": example.origin, "frame": example.frame_id,
                                  "pose": example.pose_id, "tag": example.tag})
         negatives, positives = self.store.counts(device, skill)
-        self.store.model(device, skill)          # refit now, so the next pick uses it
+        self.models.get(device, skill)          # refit now, so the next pick uses it
         kind = "positive" if example.label else "negative"
         return self.succeed(f"recorded a {kind} ({positives} positive, {negatives} negative "
                             f"for {skill} on {device})")

@@ -47,7 +47,7 @@ class SelectPoint(ExecutiveNode):
         strategy = self.config["strategy"]
         if strategy in LEARNING_STRATEGIES and self.context.strategy:
             strategy = self.context.strategy
-        model = self.store.model(device, skill)
+        model = self.models.get(device, skill)
         state.decision = (None if model is None or capture.features is None
                           else np.asarray(model.decision_function(capture.features), float))
         if model is None or capture.features is None:
