@@ -121,7 +121,8 @@ def tour(session, device: str | None = None, *, max_attempts: int = 100,
 def _tour_one(session, env: BuildEnv, name: str, max_attempts: int,
               tracer: Tracer) -> DeviceProgress:
     result = _run(session, tour_tree(env, name, max_attempts=max_attempts,
-                                     sigma=session.settings.tour_sigma),
+                                     sigma=session.settings.tour_sigma,
+                                     strategy=session.settings.tour_strategy),
                   Context(origin="tour"), tracer)
     _check(result, f"tour of '{name}'")
     if not result.ok:

@@ -28,11 +28,23 @@ class Capture:
     raw_features: np.ndarray         # (M, D) patch features
     features: np.ndarray | None      # (M, d) PCA-projected; None until a basis exists
     pose_id: int | None = None       # the practice pose this capture was taken from, if any
+    located: np.ndarray | None = None    # (3,) the device's reference point in this capture
+    located_score: float | None = None   # correlation of the landmark match (None: not found)
 
     @property
     def points(self) -> np.ndarray:
         """(M, 3) base-frame points of the candidates."""
         return self.cloud.points[self.indices]
+
+    @property
+    def pixels(self) -> np.ndarray:
+        """(M, 2) image pixels (u, v) of the candidates."""
+        return self.cloud.pixels[self.indices]
+
+    @property
+    def geometry(self) -> np.ndarray | None:
+        """(M, 3) candidates relative to the device's located reference (base frame axes)."""
+        return None if self.located is None else self.points - self.located
 
     @property
     def frame_id(self) -> str:

@@ -50,6 +50,18 @@ def build_parser():
     p.add_argument("--baselines", default="open_loop,random,closest",
                    help="comma-separated subset of open_loop,random,closest (or 'none')")
     p.add_argument("--no-pictures", action="store_true", help="skip overlays and plots")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE",
+                   help="a setting of the method (repeatable), e.g. --set localize=false; "
+                        "see executive.settings.Settings")
+    p.add_argument("--nav-error-scale", type=float, default=1.0, metavar="X",
+                   help="the simulated base localises X times worse (2: forward 3.6 cm, "
+                        "lateral 2 cm, heading 4°)")
+    p.add_argument("--prior", choices=("auto", "none"), default=None,
+                   help="borrow examples from other devices of a kind (default: the "
+                        "executive's setting)")
+    p.add_argument("--prior-from", default="", metavar="DIR",
+                   help="a previous evaluation's folder whose stores the devices borrow from "
+                        "(leave-one-device-out: a device never borrows from itself)")
     p.add_argument("--jobs", type=int, default=1, help="devices evaluated in parallel")
     p.add_argument("--backend", default=None,
                    help="joblib backend (default loky processes; 'ray' or 'dask' on a cluster)")
@@ -79,6 +91,12 @@ def config_from_args(args):
         cfg.candidates_practice = cfg.candidates_runtime = args.candidates
     if args.runtime_candidates:
         cfg.candidates_runtime = args.runtime_candidates
+    from executive.settings import parse_overrides
+    cfg.method = parse_overrides(args.set or [])
+    if args.prior:
+        cfg.method["prior"] = args.prior
+    cfg.prior_from = args.prior_from
+    cfg.nav_error_scale = args.nav_error_scale
     return cfg
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-__all__ = ["Settings", "PAPER_PATCH_SIZES", "patch_sizes_for"]
+__all__ = ["Settings", "PAPER_PATCH_SIZES", "patch_sizes_for", "parse_overrides"]
 
 PAPER_PATCH_SIZES = (41, 81, 161, 321)
 """The paper's patch windows, in pixels of a 640-pixel-wide image."""
@@ -47,8 +47,33 @@ class Settings:
     labels_per_visit: int = 6
     max_reference_offset: float = 0.15
     mode_weighting: str = "decision"
+    execution_choice: str = "deepest"
     converged_without_failure: int = 12
     features: Any = field(default_factory=_default_features)
+    localize: bool = True
+    localize_search: float = 0.18
+    localize_refine: float = 0.06
+    classifier_features: str = "geometry"
+    geometry_length: float = 0.006
+    stop_rule: str = "stable"
+    stable_labels: int = 3
+    stable_kappa: float = 0.9
+    min_per_class: int = 5
+    tour_strategy: str = "explore"
+    tour_on_device: bool = True
+    centre_on_successes: bool = True
+    explore_spacing: float = 0.015
+    strategy_options: dict = field(default_factory=dict)
+    prior: str = "auto"
+    prior_weight: float = 1.0
+    prior_half: float = 10.0
+    prior_min_per_class: int = 2
+    prior_stores: tuple = ()
+
+    def feature_space(self) -> Any:
+        """What the classifiers see of a candidate (``learning.models.FeatureSpace``)."""
+        from learning.models import FeatureSpace
+        return FeatureSpace(self.classifier_features, self.geometry_length)
 
     @classmethod
     def for_image(cls, image_width: int, **overrides: Any) -> "Settings":
@@ -56,3 +81,33 @@ class Settings:
         from perception.features import PatchFeatures
         overrides.setdefault("features", PatchFeatures(sizes=patch_sizes_for(image_width)))
         return cls(**overrides)
+
+
+def parse_overrides(items) -> dict[str, Any]:
+    """``["localize=false", "geometry_length=0.005"]`` → typed Settings overrides; a name that
+    is not a setting, or a value of the wrong type, is a ConfigError naming it."""
+    import dataclasses
+    from homeskills.errors import ConfigError
+    from homeskills.plugins import did_you_mean
+    fields = {f.name: f for f in dataclasses.fields(Settings)
+              if f.default is not dataclasses.MISSING}
+    out: dict[str, Any] = {}
+    for item in items:
+        name, sep, text = str(item).partition("=")
+        name = name.strip()
+        if not sep or name not in fields:
+            raise ConfigError(f"--set {item}: expected NAME=VALUE with NAME one of "
+                              f"{', '.join(sorted(fields))}{did_you_mean(name, fields)}")
+        default = fields[name].default
+        try:
+            if isinstance(default, bool):
+                if text.lower() not in ("true", "false", "1", "0", "yes", "no"):
+                    raise ValueError(text)
+                value: Any = text.lower() in ("true", "1", "yes")
+            else:
+                value = type(default)(text)
+        except ValueError:
+            raise ConfigError(f"--set {item}: {name} takes a {type(default).__name__}, "
+                              f"got {text!r}") from None
+        out[name] = value
+    return out

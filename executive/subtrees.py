@@ -150,7 +150,8 @@ def training(env: BuildEnv, device: str, max_visits: int = 100, labels: int = 6,
         AllPosesConverged(device=device)])
 
 
-def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.04) -> Seq:
+def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.04,
+         strategy: str = "explore") -> Seq:
     """Initialization: store the device, drive to its parking pose, capture, fit the PCA basis
     there, sample around the pointer hint (σ = ``sigma``) and run the pair at random candidates
     until the first skill has a success and a failure and its complement a success (FAILURE
@@ -162,7 +163,7 @@ def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.0
     handed-over point, where a drawer always closes and the tour would never see it fail."""
     first, second = env.pair(device)
     one = Seq(f"tour attempt {first}", memory=True, children=[
-        SelectPoint(device=device, skill=first, strategy="random"),
+        SelectPoint(device=device, skill=first, strategy=strategy),
         Act(device=device, skill=first),
         Record(device=device, skill=first, origin="tour"),
         Selector("swap on success", memory=True, children=[
@@ -171,7 +172,7 @@ def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.0
                 Perceive(device=device, skill=second, reference="device", sigma=sigma,
                          purpose="tour"),
                 Retry(f"retry {second} (≤{max_attempts} tries)",
-                      attempt(device, second, "random", "tour"), num_failures=max_attempts)])]),
+                      attempt(device, second, strategy, "tour"), num_failures=max_attempts)])]),
         Labelled(device=device, skill=first),
         Labelled(device=device, skill=second, negatives=0)])
     return Seq(f"tour {device}", memory=True, children=[
@@ -249,6 +250,8 @@ SUBTREES: dict[str, Subtree] = {s.kind: s for s in (
             (_DEVICE, Param("max_attempts", int, 100, "attempts before giving up", low=1,
                             high=1000),
              Param("sigma", float, 0.04, "σ (m) of the spherical prior around the hint",
-                   low=0.001, high=0.5)),
+                   low=0.001, high=0.5),
+             Param("strategy", str, "explore", "how the tour picks its tries (the paper: "
+                   "random)", choices=("explore", "random"))),
             lambda env, **c: tour(env, **c)),
 )}

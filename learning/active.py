@@ -1,4 +1,5 @@
-"""Which unlabelled candidate to try next: Schohn–Cohn active learning and two baselines."""
+"""The paper's rule for what to label next (Schohn & Cohn), and a shortcut to the built-in
+strategies; the strategies themselves live in :mod:`learning.strategies`."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -7,7 +8,7 @@ import numpy as np
 
 from homeskills.errors import HomeskillsError
 
-__all__ = ["Pick", "select", "STRATEGIES", "UnknownStrategyError"]
+__all__ = ["Pick", "select", "schohn_cohn", "STRATEGIES", "UnknownStrategyError"]
 
 STRATEGIES = ("active", "closest", "random")
 
@@ -38,35 +39,44 @@ class Pick:
 def select(strategy: str, svm, X_unlabelled: np.ndarray, rng: np.random.Generator, *,
            labelled_counts: tuple[int, int] | None = None, min_per_class: int = 5,
            refuse_one_sided: bool = True) -> Pick:
-    """Choose the next candidate to label with ``strategy`` ('active', 'closest' or 'random').
+    """Choose the next candidate to label with a built-in ``strategy`` ('active', 'closest' or
+    'random') — a shortcut for the query strategies of :mod:`learning.strategies`.
 
-    'active' (Schohn & Cohn 2000): the candidate with the smallest |decision|, only if that is
-    smaller than the smallest |decision| over the SVM's support vectors; otherwise the learner has
-    converged — unless a guard against the premature stop of a class-weighted soft margin holds
-    (fewer than ``min_per_class`` labels of either class, or, with ``refuse_one_sided``, a model
-    that predicts the same class for every candidate); then the closest candidate is taken and
-    ``Pick.guarded`` says so. 'closest' always takes the smallest |decision|; 'random' a uniform
-    candidate. Neither baseline ever converges. ``labelled_counts`` = (n_neg, n_pos) defaults to
-    the counts the SVM was fitted on. Without a fitted model (``svm`` None) every strategy picks
-    at random.
+    'active' (Schohn & Cohn 2000, :func:`schohn_cohn`): the candidate with the smallest
+    |decision|, only if that is smaller than the smallest |decision| over the SVM's support
+    vectors; otherwise converged — unless the guard against a premature stop holds. 'closest'
+    always takes the smallest |decision|; 'random' a uniform candidate. Without a fitted model
+    (``svm`` None) every strategy picks at random.
     """
     if strategy not in STRATEGIES:
         raise UnknownStrategyError(f"unknown selection strategy {strategy!r}; expected one of "
                                    f"{', '.join(STRATEGIES)}")
+    from learning.strategies import Active, Closest, Query, Random
     X = np.asarray(X_unlabelled)
+    counts = labelled_counts
+    if counts is None:
+        counts = svm.class_counts_ if svm is not None else (0, 0)
+    query = Query(X, rng, svm, tuple(counts))
+    chosen = {"active": Active(min_per_class=min_per_class, refuse_one_sided=refuse_one_sided),
+              "closest": Closest(), "random": Random()}[strategy]
+    return chosen.select(query)
+
+
+def schohn_cohn(svm, X: np.ndarray, *, labelled_counts: tuple[int, int] | None = None,
+                min_per_class: int = 5, refuse_one_sided: bool = True) -> Pick:
+    """The paper's rule: the candidate with the smallest |decision| if that is below the
+    smallest |decision| over the support vectors, else converged — unless a guard against the
+    premature stop of a class-weighted soft margin holds (fewer than ``min_per_class`` labels of
+    either class, or, with ``refuse_one_sided``, a model that predicts the same class for every
+    candidate); then the closest candidate is taken and ``Pick.guarded`` says so."""
+    X = np.asarray(X)
     n = len(X)
     if n == 0:
         return Pick(None, False, "no unlabelled candidates left")
-    if svm is None or strategy == "random":
-        why = ("random strategy" if svm is not None
-               else "no model yet (needs a success and a failure)")
-        return Pick(int(rng.integers(n)), False, f"{why}: uniform pick among {n} candidates")
     decision = svm.decision_function(X)
     margins = np.abs(decision)
     best = int(np.argmin(margins))
     best_margin = float(margins[best])
-    if strategy == "closest":
-        return Pick(best, False, f"closest to the boundary: |d| = {best_margin:.4f}", best_margin)
     sv_margin = _support_margin(svm)
     if best_margin < sv_margin:
         return Pick(best, False, f"closest to the boundary: |d| = {best_margin:.4f} < support "

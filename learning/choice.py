@@ -6,7 +6,9 @@ from scipy.stats import gaussian_kde
 
 from learning.svm import single_blas_thread
 
-__all__ = ["choose_point", "MIN_POSITIVES"]
+__all__ = ["choose_point", "deepest_point", "MIN_POSITIVES", "CHOICES"]
+
+CHOICES = ("kde", "deepest")
 
 MIN_POSITIVES = 4       # a 3-D density estimate needs more points than dimensions
 
@@ -90,3 +92,31 @@ def _spanned_coordinates(p: np.ndarray, rel_tol: float = 1e-6) -> np.ndarray:
     scale = max(float(s[0]), 1e-300)
     keep = s > max(rel_tol * scale, 1e-9)
     return centred @ vt[keep].T
+
+
+def deepest_point(points: np.ndarray, decision: np.ndarray, *, tie: float = 0.001
+                  ) -> tuple[int, str]:
+    """Index of the candidate predicted to succeed that lies farthest from every candidate
+    predicted to fail (the centre of the largest empty circle of the success region), and a
+    reason. Execution noise and localisation error move the finger a few millimetres; this
+    point has the most room for them. Candidates within ``tie`` metres of the deepest one are
+    told apart by their decision value. With no predicted failure among the candidates (no
+    boundary in view) or no predicted success, the largest decision value is taken."""
+    from scipy.spatial import cKDTree
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    decision = np.asarray(decision, dtype=np.float64).reshape(-1)
+    if len(points) == 0 or len(points) != len(decision):
+        raise ValueError(f"deepest_point needs as many points as decision values (> 0); got "
+                         f"{len(points)} and {len(decision)}")
+    positive = decision > 0
+    best = int(np.argmax(decision))
+    if not positive.any() or positive.all():
+        what = "no candidate predicted to succeed" if not positive.any() else \
+            "every candidate predicted to succeed"
+        return best, f"{what}: taking the largest decision value {decision[best]:.3f}"
+    depth = cKDTree(points[~positive]).query(points[positive], k=1)[0]
+    candidates = np.flatnonzero(positive)
+    deep = depth >= depth.max() - tie
+    chosen = int(candidates[deep][np.argmax(decision[candidates[deep]])])
+    return chosen, (f"deepest of {positive.sum()} positive candidates: {depth.max() * 100:.1f} cm "
+                    f"from the nearest predicted failure")

@@ -7,14 +7,72 @@ that skill changed.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from learning.errors import StoreError
+from learning.priors import prior_weights
 from learning.svm import BalancedSVM
 
-__all__ = ["SkillModels"]
+__all__ = ["SkillModels", "FeatureSpace", "FEATURE_MODES"]
+
+FEATURE_MODES = ("appearance", "geometry", "both")
+
+
+@dataclass(frozen=True)
+class FeatureSpace:
+    """What the classifier sees of a candidate.
+
+    ``"appearance"`` (the paper): the PCA projection of its multi-scale image patches, with the
+    SVM's stored γ (``'scale'``). ``"geometry"``: where it lies relative to the device's
+    reference point located in the same capture (metres, base frame), divided by
+    ``√2·length`` so that the SVM's RBF with γ = 1 is exp(−|Δ|² / 2·length²). ``"both"``: the two
+    side by side, the appearance part scaled by √γ_a (γ_a = 1 / (dims · mean variance of the
+    basis)), so that γ = 1 gives the product of an appearance and a geometry RBF kernel.
+    """
+
+    mode: str = "appearance"
+    length: float = 0.006
+
+    def __post_init__(self):
+        if self.mode not in FEATURE_MODES:
+            raise ValueError(f"The 'mode' parameter of FeatureSpace must be one of "
+                             f"{FEATURE_MODES}. Got {self.mode!r} instead.")
+        if not self.length > 0:
+            raise ValueError(f"The 'length' parameter of FeatureSpace must be > 0. Got "
+                             f"{self.length!r} instead.")
+
+    @property
+    def uses_geometry(self) -> bool:
+        return self.mode != "appearance"
+
+    def transform(self, raw: np.ndarray, geometry: np.ndarray | None, basis) -> np.ndarray:
+        """Classifier features (M, d) from raw patch features (M, D) and geometry (M, 3)."""
+        parts = []
+        if self.mode in ("appearance", "both"):
+            a = np.asarray(basis.transform(raw) if basis is not None else raw, np.float64)
+            if self.mode == "both":
+                a = a * np.sqrt(_appearance_gamma(basis, a))
+            parts.append(a)
+        if self.uses_geometry:
+            if geometry is None:
+                raise ValueError(f"feature mode {self.mode!r} needs the candidates' geometry")
+            parts.append(np.asarray(geometry, np.float64).reshape(-1, 3)
+                         / (np.sqrt(2.0) * self.length))
+        return np.hstack(parts) if len(parts) > 1 else parts[0]
+
+    def svm_overrides(self) -> dict[str, Any]:
+        """Hyperparameters the space fixes (its features are pre-scaled for γ = 1)."""
+        return {} if self.mode == "appearance" else {"gamma": 1.0}
+
+
+def _appearance_gamma(basis, projected: np.ndarray) -> float:
+    var = getattr(basis, "explained_variance_", None)
+    if var is not None and len(var):
+        return 1.0 / (len(var) * float(np.mean(var)))
+    return 1.0 / (projected.shape[1] * max(float(projected.var()), 1e-12))
 
 
 class SkillModels:
@@ -23,43 +81,86 @@ class SkillModels:
     ``get`` returns None while the skill lacks a success or a failure (an SVM needs both).
     """
 
-    def __init__(self, store: Any):
+    def __init__(self, store: Any, space: FeatureSpace | None = None, *, priors: Any = None,
+                 prior_weight: float = 1.0, prior_half: float = 10.0):
         self.store = store
-        self._cache: dict[tuple[str, str], tuple[tuple, BalancedSVM | None]] = {}
+        self.space = space or FeatureSpace()
+        self.priors = priors if self.space.mode == "geometry" else None
+        self.prior_weight, self.prior_half = float(prior_weight), float(prior_half)
+        self._cache: dict[tuple[str, str, int], tuple[tuple, BalancedSVM | None]] = {}
 
     def get(self, device: str, skill: str) -> BalancedSVM | None:
         """The classifier of (device, skill), refitted if its examples changed."""
+        return self._cached(device, skill, 0)
+
+    def earlier(self, device: str, skill: str, k: int) -> BalancedSVM | None:
+        """The classifier fitted without the last ``k`` usable examples (what the learner
+        believed ``k`` labels ago); None when those lack a success or a failure."""
+        return self._cached(device, skill, int(k))
+
+    def _cached(self, device: str, skill: str, drop: int) -> BalancedSVM | None:
         key = self.store.state_key(device, skill)
-        cached = self._cache.get((device, skill))
+        cached = self._cache.get((device, skill, drop))
         if cached is not None and cached[0] == key:
             return cached[1]
         count, _, n_pos, _ = key
         svm = None
-        if 0 < n_pos < count:
-            svm = self._fit(device, skill)
-        self._cache[(device, skill)] = (key, svm)
+        if 0 < n_pos < count or self.priors is not None:
+            svm = self._fit(device, skill, drop)
+        self._cache[(device, skill, drop)] = (key, svm)
         return svm
 
-    def features(self, device: str, skill: str, raw: np.ndarray) -> np.ndarray:
-        """Raw patch features projected as the classifier of (device, skill) expects them."""
+    def features(self, device: str, skill: str, raw: np.ndarray,
+                 geometry: np.ndarray | None = None) -> np.ndarray:
+        """Candidates as the classifier of (device, skill) sees them."""
         record = self.store.skill_record(device, skill)
-        if record is None or record.basis is None:
-            return np.asarray(raw, np.float64)
-        return record.basis.transform(raw)
+        return self.space.transform(raw, geometry, None if record is None else record.basis)
 
-    def _fit(self, device: str, skill: str) -> BalancedSVM:
+    def _fit(self, device: str, skill: str, drop: int = 0) -> BalancedSVM | None:
         record = self.store.skill_record(device, skill)
-        X, y = self.store.example_arrays(device, skill)
-        if record is not None and record.basis is not None:
-            if X.shape[1] != record.basis.n_features_in_:
-                raise StoreError(f"{self.store.path}: examples of {device}/{skill} have "
-                                 f"{X.shape[1]} features but its PCA basis expects "
-                                 f"{record.basis.n_features_in_}")
-            X = record.basis.transform(X)
+        data = self.store.example_arrays(device, skill)
+        X, y = data["features"], data["labels"]
+        basis = None if record is None else record.basis
+        if basis is not None and len(X) and X.shape[1] != basis.n_features_in_:
+            raise StoreError(f"{self.store.path}: examples of {device}/{skill} have "
+                             f"{X.shape[1]} features but its PCA basis expects "
+                             f"{basis.n_features_in_}")
+        geometry = data["points"] - data["references"]
+        if self.space.uses_geometry:        # examples without a located reference cannot count
+            keep = np.all(np.isfinite(geometry), axis=1)
+            X, y, geometry = X[keep], y[keep], geometry[keep]
+        if drop:
+            X, y, geometry = X[:-drop], y[:-drop], geometry[:-drop]
+        weights = None
+        borrowed = self.borrowed(device, skill)
+        if len(borrowed):
+            X = self.space.transform(None, np.vstack([geometry, borrowed.geometry]), basis)
+            y = np.concatenate([y, borrowed.labels])
+            weights = np.concatenate([np.ones(len(geometry)), prior_weights(
+                len(borrowed), len(geometry), weight=self.prior_weight, half=self.prior_half)])
+        elif not 0 < int(y.sum()) < len(y):
+            return None
+        else:
+            X = self.space.transform(X, geometry, basis)
+        if not 0 < int(y.sum()) < len(y):
+            return None
         hyperparams = dict(record.hyperparams) if record is not None else {}
+        hyperparams.update(self.space.svm_overrides())
         try:
             svm = BalancedSVM(**hyperparams)
         except TypeError as e:
             raise StoreError(f"{self.store.path}: stored hyperparameters of {device}/{skill} "
                              f"{hyperparams} do not fit BalancedSVM: {e}") from e
-        return svm.fit(X, y)
+        return svm.fit(X, y, sample_weight=weights)
+
+    def borrowed(self, device: str, skill: str):
+        """The examples borrowed from other devices of this device's kind (none without a
+        prior source, or for a device the store does not know)."""
+        from learning.priors import PriorExamples
+        if self.priors is None:
+            return PriorExamples.empty()
+        try:
+            record = self.store.device(device)
+        except StoreError:
+            return PriorExamples.empty()
+        return self.priors.examples(record.kind, skill, home=record.home, device=device)

@@ -79,7 +79,14 @@ def _migrate_to_v1(conn: sqlite3.Connection) -> None:
 
 # target version -> function migrating a store of the previous version to it (inside one
 # transaction). Add a schema change as a new entry; SCHEMA_VERSION follows.
-MIGRATIONS: dict[int, Callable[[sqlite3.Connection], None]] = {1: _migrate_to_v1}
+def _migrate_to_v2(conn: sqlite3.Connection) -> None:
+    # where the device's reference point was located in the capture an example came from
+    for column in ("rx", "ry", "rz"):
+        conn.execute(f"ALTER TABLE examples ADD COLUMN {column} REAL")
+
+
+MIGRATIONS: dict[int, Callable[[sqlite3.Connection], None]] = {1: _migrate_to_v1,
+                                                              2: _migrate_to_v2}
 SCHEMA_VERSION = max(MIGRATIONS)
 
 
@@ -96,6 +103,7 @@ class Example:
     stamp: float = 0.0
     tag: str = ""                    # free label, e.g. an evaluation trial; see DeviceStore.discard
     id: int | None = None            # set when read back from the store
+    reference: np.ndarray | None = None   # (3,) base frame: the device's located reference point
 
 
 @dataclass(frozen=True, eq=False)
@@ -409,9 +417,9 @@ class DeviceStore:
             if features is not None:
                 conn.execute("UPDATE skills SET features = ? WHERE device = ? AND skill = ?",
                              (json.dumps(dict(features)), device, skill))
-            if arrays is not None:
-                conn.execute("DELETE FROM skill_arrays WHERE device = ? AND skill = ?",
-                             (device, skill))
+            if arrays is not None:      # the basis's arrays; grouped arrays ("a.b") stay
+                conn.execute("DELETE FROM skill_arrays WHERE device = ? AND skill = ? AND "
+                             "instr(name, '.') = 0", (device, skill))
                 conn.executemany("INSERT INTO skill_arrays VALUES (?,?,?,?)",
                                  [(device, skill, k, _npy_bytes(v)) for k, v in arrays.items()])
             conn.execute("UPDATE skills SET version = version + 1, updated = ? "
@@ -427,10 +435,38 @@ class DeviceStore:
             return None
         hyperparams, features, version, updated = rows[0]
         arrays = {k: _npy_load(b) for k, b in self._read(
-            "SELECT name, npy FROM skill_arrays WHERE device = ? AND skill = ?", (device, skill))}
+            "SELECT name, npy FROM skill_arrays WHERE device = ? AND skill = ? AND "
+            "instr(name, '.') = 0", (device, skill))}
         basis = PCABasis.from_arrays(arrays) if arrays else None
         return SkillRecord(device, skill, basis, json.loads(hyperparams), json.loads(features),
                            version, updated)
+
+    def set_skill_arrays(self, device: str, skill: str, group: str,
+                         arrays: Mapping[str, np.ndarray]) -> None:
+        """Store named arrays of (device, skill) under ``group`` (e.g. the device's landmark),
+        replacing that group's previous arrays; the skill record's version goes up."""
+        if not group or "." in group:
+            raise StoreError(f"an array group is a non-empty name without dots; got {group!r}")
+        rows = [(device, skill, f"{group}.{k}", _npy_bytes(np.asarray(v)))
+                for k, v in arrays.items()]
+
+        def upsert(conn):
+            conn.execute("INSERT OR IGNORE INTO skills (device, skill, updated) VALUES (?,?,?)",
+                         (device, skill, time.time()))
+            conn.execute("DELETE FROM skill_arrays WHERE device = ? AND skill = ? AND "
+                         "name LIKE ?", (device, skill, f"{group}.%"))
+            conn.executemany("INSERT INTO skill_arrays VALUES (?,?,?,?)", rows)
+            conn.execute("UPDATE skills SET version = version + 1, updated = ? "
+                         "WHERE device = ? AND skill = ?", (time.time(), device, skill))
+
+        self._write(upsert)
+
+    def skill_arrays(self, device: str, skill: str, group: str) -> dict[str, np.ndarray]:
+        """The arrays stored under ``group`` for (device, skill); empty when none."""
+        prefix = f"{group}."
+        return {name[len(prefix):]: _npy_load(b) for name, b in self._read(
+            "SELECT name, npy FROM skill_arrays WHERE device = ? AND skill = ? AND name LIKE ?",
+            (device, skill, f"{prefix}%"))}
 
     # ---------------------------------------------------------------- examples
     def append(self, device: str, skill: str, example: Example) -> int:
@@ -443,20 +479,23 @@ class DeviceStore:
         if example.label not in (0, 1):
             raise StoreError(f"example label must be 0/1 or a bool; got {example.label!r}")
         label = int(bool(example.label))
+        ref = (None, None, None) if example.reference is None else \
+            tuple(float(v) for v in np.asarray(example.reference, float).reshape(3))
         row = (device, skill,
                _npy_bytes(np.asarray(example.features, dtype=np.float32).reshape(-1)), label,
                *point.tolist(), example.frame_id,
                None if example.pose_id is None else int(example.pose_id), example.origin,
-               float(example.stamp), example.tag)
+               float(example.stamp), example.tag, *ref)
         return self._write(lambda conn: conn.execute(
             "INSERT INTO examples (device, skill, features, label, x, y, z, frame_id, pose_id, "
-            "origin, stamp, tag) VALUES (?,?,?,?,?,?,?,?,?,?,?,?)", row).lastrowid)
+            "origin, stamp, tag, rx, ry, rz) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+            row).lastrowid)
 
     def examples(self, device: str, skill: str, origin: str | None = None,
                  tag: str | None = None) -> list[Example]:
         """The examples of (device, skill) in insertion order, optionally by origin and tag."""
-        sql = ("SELECT id, features, label, x, y, z, frame_id, pose_id, origin, stamp, tag "
-               "FROM examples WHERE device = ? AND skill = ?")
+        sql = ("SELECT id, features, label, x, y, z, frame_id, pose_id, origin, stamp, tag, "
+               "rx, ry, rz FROM examples WHERE device = ? AND skill = ?")
         args: list = [device, skill]
         if origin is not None:
             sql += " AND origin = ?"
@@ -464,9 +503,10 @@ class DeviceStore:
         if tag is not None:
             sql += " AND tag = ?"
             args.append(tag)
-        return [Example(_npy_load(f), bool(lab), np.array([x, y, z]), fid, pid, org, st, tg, i)
-                for i, f, lab, x, y, z, fid, pid, org, st, tg in self._read(sql + " ORDER BY id",
-                                                                            args)]
+        return [Example(_npy_load(f), bool(lab), np.array([x, y, z]), fid, pid, org, st, tg, i,
+                        None if rx is None else np.array([rx, ry, rz]))
+                for i, f, lab, x, y, z, fid, pid, org, st, tg, rx, ry, rz
+                in self._read(sql + " ORDER BY id", args)]
 
     def counts(self, device: str, skill: str) -> tuple[int, int]:
         """(failures, successes) stored for (device, skill)."""
@@ -502,16 +542,38 @@ class DeviceStore:
             sql, args = sql + " AND skill = ?", args + [skill]
         return self._write(lambda conn: conn.execute(sql, args).rowcount)
 
-    def example_arrays(self, device: str, skill: str) -> tuple[np.ndarray, np.ndarray]:
-        """Raw features (n, D) float32 and labels (n,) int of (device, skill), in insertion
-        order, read in one snapshot (what a classifier is fitted on)."""
+    def example_arrays(self, device: str, skill: str) -> dict[str, np.ndarray]:
+        """What a classifier is fitted on, read in one snapshot, in insertion order:
+        ``features`` (n, D) float32 raw features, ``labels`` (n,) int, ``points`` (n, 3) and
+        ``references`` (n, 3; NaN where an example has none), ``ids`` (n,), ``origins`` (n,)."""
         with self._snapshot():
-            rows = self._read("SELECT features, label FROM examples WHERE device = ? AND "
-                              "skill = ? ORDER BY id", (device, skill))
+            rows = self._read("SELECT id, features, label, x, y, z, rx, ry, rz, origin FROM "
+                              "examples WHERE device = ? AND skill = ? ORDER BY id",
+                              (device, skill))
         if not rows:
-            return np.zeros((0, 0), np.float32), np.zeros(0, np.int64)
-        X = np.stack([_npy_load(f) for f, _ in rows]).astype(np.float32, copy=False)
-        return X, np.array([lab for _, lab in rows], dtype=np.int64)
+            return {"features": np.zeros((0, 0), np.float32), "labels": np.zeros(0, np.int64),
+                    "points": np.zeros((0, 3)), "references": np.zeros((0, 3)),
+                    "ids": np.zeros(0, np.int64), "origins": np.zeros(0, dtype=object)}
+        nan = float("nan")
+        return {"features": np.stack([_npy_load(r[1]) for r in rows]).astype(np.float32,
+                                                                              copy=False),
+                "labels": np.array([r[2] for r in rows], dtype=np.int64),
+                "points": np.array([r[3:6] for r in rows], dtype=np.float64),
+                "references": np.array([[nan if v is None else v for v in r[6:9]]
+                                        for r in rows], dtype=np.float64),
+                "ids": np.array([r[0] for r in rows], dtype=np.int64),
+                "origins": np.array([r[9] for r in rows], dtype=object)}
+
+    def example_positions(self, device: str, skill: str
+                          ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Where each example of (device, skill) was tried: points (n, 3), the located
+        references (n, 3; NaN where none) and labels (n,), without loading the features."""
+        rows = self._read("SELECT x, y, z, rx, ry, rz, label FROM examples WHERE device = ? "
+                          "AND skill = ? ORDER BY id", (device, skill))
+        if not rows:
+            return np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0, np.int64)
+        a = np.array([[np.nan if v is None else v for v in r] for r in rows], dtype=np.float64)
+        return a[:, :3], a[:, 3:6], a[:, 6].astype(np.int64)
 
     def state_key(self, device: str, skill: str) -> tuple:
         """Changes whenever the examples or the skill record of (device, skill) change:

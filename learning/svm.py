@@ -63,7 +63,8 @@ class BalancedSVM(ClassifierMixin, BaseEstimator):
             raise ValueError(f"The 'gamma' parameter of BalancedSVM must be > 0. Got "
                              f"{self.gamma!r} instead.")
 
-    def fit(self, X: np.ndarray, y: np.ndarray) -> "BalancedSVM":
+    def fit(self, X: np.ndarray, y: np.ndarray, sample_weight: np.ndarray | None = None
+            ) -> "BalancedSVM":
         """Fit on features ``X`` (n, d) and labels ``y`` in {0, 1}; returns self."""
         self._validate()
         X = np.asarray(X, dtype=np.float64)
@@ -80,12 +81,14 @@ class BalancedSVM(ClassifierMixin, BaseEstimator):
             raise OneClassError(f"BalancedSVM needs at least one success and one failure; got "
                                 f"{n_neg} failures and {n_pos} successes")
         self.n_neg_, self.n_pos_ = n_neg, n_pos
-        self.class_weight_ = {0: 1.0, 1: n_neg / n_pos}
+        w = np.ones(len(y)) if sample_weight is None else np.asarray(sample_weight, float)
+        w_neg, w_pos = float(w[y == 0].sum()), float(w[y == 1].sum())
+        self.class_weight_ = {0: 1.0, 1: w_neg / max(w_pos, 1e-12)}
         self.C_neg_ = float(self.C)
-        self.C_pos_ = float(self.C) * n_neg / n_pos
+        self.C_pos_ = float(self.C) * self.class_weight_[1]
         with single_blas_thread():
             self.svc_ = SVC(kernel="rbf", C=self.C, gamma=self.gamma, tol=self.tol,
-                            class_weight=self.class_weight_).fit(X, y)
+                            class_weight=self.class_weight_).fit(X, y, sample_weight=sample_weight)
         self.classes_ = self.svc_.classes_
         self.n_features_in_ = X.shape[1]
         self.support_ = self.svc_.support_

@@ -17,14 +17,16 @@ def prior_log_weights(points: np.ndarray, reference: np.ndarray, sigma: np.ndarr
 
 
 def sample_candidates(cloud: RegisteredCloud, reference: np.ndarray, sigma, count: int,
-                      rng: np.random.Generator, *, max_sigmas: float = 6.0) -> np.ndarray:
+                      rng: np.random.Generator, *, max_sigmas: float = 6.0,
+                      allowed: np.ndarray | None = None) -> np.ndarray:
     """Draw up to ``count`` distinct cloud indices, each with probability ∝ N(reference, diag(σ²)).
 
     Sampling is without replacement, in the sequential sense (draw one, remove it, renormalise),
     implemented exactly with Gumbel top-k keys. Points further than ``max_sigmas`` (Mahalanobis)
     from the reference have no usable weight and are never drawn, so fewer than ``count`` indices
     come back when fewer points are usable. Raises :class:`PerceptionError` when no point is usable
-    (the reference is far outside the cloud). The result is in draw order.
+    (the reference is far outside the cloud). ``allowed`` (N,) bool restricts the draw to those
+    points (e.g. the device's region). The result is in draw order.
     """
     reference = np.asarray(reference, dtype=np.float64).reshape(3)
     sigma = np.broadcast_to(np.asarray(sigma, dtype=np.float64), (3,))
@@ -33,7 +35,10 @@ def sample_candidates(cloud: RegisteredCloud, reference: np.ndarray, sigma, coun
     if count < 0:
         raise ValueError(f"count must be >= 0; got {count}")
     logw = prior_log_weights(cloud.points, reference, sigma)
-    usable = np.flatnonzero(logw >= -0.5 * max_sigmas ** 2)
+    usable = logw >= -0.5 * max_sigmas ** 2
+    if allowed is not None:
+        usable &= np.asarray(allowed, bool)
+    usable = np.flatnonzero(usable)
     if usable.size == 0:
         closest = float(np.sqrt(-2.0 * logw.max())) if len(logw) else float("inf")
         raise PerceptionError(

@@ -53,6 +53,9 @@ class EvalConfig:
     baselines: tuple[str, ...] = ("open_loop", "random", "closest")
     overlay_candidates: int = 1500
     pictures: bool = True
+    method: dict = field(default_factory=dict)     # executive Settings overrides (the method)
+    prior_from: str = ""          # a previous evaluation's folder: borrow from its stores
+    nav_error_scale: float = 1.0  # the simulated base's navigation error × this
     extra: dict = field(default_factory=dict)
 
     def trials_for(self, home: str, device: str) -> int:

@@ -19,23 +19,29 @@ def _steps(total: int, points: int = 12) -> list[int]:
     return [int(n) for n in grid if n >= 2]
 
 
-def learning_curve(store, device: str, skill: str, heldout, *, points: int = 12
+def learning_curve(store, device: str, skill: str, heldout, *, space, points: int = 12
                    ) -> list[tuple[int, float]]:
     """(labels, balanced accuracy on ``heldout``) for growing prefixes of the stored examples
-    (runtime examples excluded); 0.5 (chance) while a prefix lacks one of the classes."""
-    examples = [e for e in store.examples(device, skill) if e.origin != "runtime"]
-    if not examples or len(np.unique(heldout.labels)) < 2:
+    (runtime examples excluded), in the classifier feature ``space``; 0.5 (chance) while a
+    prefix lacks one of the classes."""
+    data = store.example_arrays(device, skill)
+    keep = data["origins"] != "runtime"
+    if not keep.any() or len(np.unique(heldout.labels)) < 2:
         return []
     record = store.skill_record(device, skill)
     basis = record.basis if record is not None else None
     hyper = dict(record.hyperparams) if record is not None else {}
-    X = np.stack([e.features for e in examples])
-    y = np.array([int(e.label) for e in examples])
-    Xh = heldout.raw
-    if basis is not None:
-        X, Xh = basis.transform(X), basis.transform(Xh)
+    hyper.update(space.svm_overrides())
+    geometry = (data["points"] - data["references"])[keep]
+    X = data["features"][keep]
+    y = data["labels"][keep].astype(int)
+    if space.uses_geometry:
+        usable = np.all(np.isfinite(geometry), axis=1)
+        X, y, geometry = X[usable], y[usable], geometry[usable]
+    X = space.transform(X, geometry, basis)
+    Xh = heldout.features(space, basis)
     curve = []
-    for n in _steps(len(examples), points):
+    for n in _steps(len(y), points):
         if len(np.unique(y[:n])) < 2:
             curve.append((n, 0.5))
             continue

@@ -18,9 +18,17 @@ def make_settings(cfg: EvalConfig):
     """The executive's settings for this evaluation; patch windows scale with the image width,
     so a small image sees the same neighbourhood of the device as the paper's 640×480."""
     from executive.settings import Settings
+    method = dict(cfg.method)
+    if cfg.prior_from:
+        method["prior_stores"] = tuple(prior_stores(Path(cfg.prior_from)))
     return Settings.for_image(cfg.image_size[0], candidates_practice=cfg.candidates_practice,
                               candidates_runtime=cfg.candidates_runtime,
-                              labels_per_visit=cfg.labels_per_visit)
+                              labels_per_visit=cfg.labels_per_visit, **method)
+
+
+def prior_stores(folder: Path) -> list[str]:
+    """The active learners' stores of a previous evaluation (not its baselines')."""
+    return sorted(str(p) for p in (folder / "stores").glob("*.sqlite") if p.stem.count("__") == 1)
 
 
 def result_path(out: Path, home: str, device: str) -> Path:
@@ -89,9 +97,7 @@ def _pictures(session, device, pair, kind, cfg, out: Path, seed: int) -> list[di
                 continue
             session.world.set_device_state(device, **start_state(kind, pair, skill))
             view = look(session, device, skill, cfg.overlay_candidates, rng)
-            decision, chosen, _ = classify_view(view, model, record.basis if record else None,
-                                                getattr(session.settings, "mode_weighting",
-                                                        "none"))
+            decision, chosen, _ = classify_view(view, model, session.settings)
             verdict = ""
             if chosen is not None:
                 ok = bool(label_by_execution(session, device, skill, view.points[[chosen]],
@@ -135,6 +141,8 @@ def _evaluate_device(home_name: str, device: str, cfg_dict: dict, out: str) -> d
         Path(str(active_path) + suffix).unlink(missing_ok=True)
     session = open_session(home_name, active_path, seed=seed, image_size=cfg.image_size,
                            settings=make_settings(cfg), persist_world=False)
+    from executive.evaluation.worldops import scale_navigation_error
+    scale_navigation_error(session, cfg.nav_error_scale)
     result: dict = {"home": home_name, "device": device, "config": cfg.to_dict(), "timing": {}}
     try:
         spec = session.home.devices[device]
@@ -214,7 +222,7 @@ def _evaluate_device(home_name: str, device: str, cfg_dict: dict, out: str) -> d
             result["timing"]["heldout_s"] = time.perf_counter() - t
         result["heldout"] = {s: {"size": int(len(h.labels)), "positives": h.positives}
                              for s, h in heldout.items()}
-        result["curves"] = {s: {"active": curves.learning_curve(session.store, device, s, h)}
+        result["curves"] = {s: {"active": curves.learning_curve(session.store, device, s, h, space=session.models.space)}
                             for s, h in heldout.items()}
 
         result["baselines"] = {}
@@ -247,7 +255,7 @@ def _evaluate_device(home_name: str, device: str, cfg_dict: dict, out: str) -> d
                 result["baselines"][strategy] = {"visits": bvisits, "table1": counts,
                                                  "seconds": time.perf_counter() - t}
                 for s, h in heldout.items():
-                    result["curves"][s][strategy] = curves.learning_curve(bstore, device, s, h)
+                    result["curves"][s][strategy] = curves.learning_curve(bstore, device, s, h, space=session.models.space)
             finally:
                 bstore.close()
         for s in result["curves"]:

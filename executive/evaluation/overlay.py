@@ -9,18 +9,14 @@ import numpy as np
 __all__ = ["classify_view", "draw_overlay"]
 
 
-def classify_view(view, model, basis, weighting: str = "decision"
-                  ) -> tuple[np.ndarray, int | None, str]:
-    """Decision values of the view's candidates and the chosen candidate (KDE mode of the
-    positives, weighted as the executive's ``mode_weighting`` says, as execution chooses);
-    ``model`` None gives no decisions and no choice."""
-    from learning import choose_point
+def classify_view(view, model, settings) -> tuple[np.ndarray, int | None, str]:
+    """Decision values of the view's candidates (a Capture) and the candidate execution would
+    act at (the executive's own choice); ``model`` None gives no decisions and no choice."""
+    from executive.nodes.select import execution_point
     if model is None:
         return None, None, "no classifier"
-    X = basis.transform(view.raw) if basis is not None else view.raw
-    decision = np.asarray(model.decision_function(X), float)
-    index, reason = choose_point(view.points, decision,
-                                 weights=None if weighting == "none" else weighting)
+    decision = np.asarray(model.decision_function(view.features), float)
+    index, reason = execution_point(settings, view.points, decision)
     return decision, int(index), reason
 
 

@@ -14,35 +14,21 @@ from executive.evaluation.worldops import drive, finish, rescue, start_state
 from executive.nodes.perceive import map_to_base
 from skills.errors import RobotError
 
-__all__ = ["View", "look", "label_by_execution", "heldout_set", "LabelledSet"]
-
-
-@dataclass
-class View:
-    """One capture of a device with candidates and their raw patch features."""
-
-    frame: Any
-    cloud: Any
-    reference: np.ndarray
-    indices: np.ndarray
-    raw: np.ndarray
-
-    @property
-    def points(self) -> np.ndarray:
-        return self.cloud.points[self.indices]
-
-    @property
-    def pixels(self) -> np.ndarray:
-        return self.cloud.pixels[self.indices]
+__all__ = ["look", "label_by_execution", "heldout_set", "LabelledSet"]
 
 
 @dataclass
 class LabelledSet:
-    """Raw features and execution labels of candidates from several views."""
+    """Candidates of several views (raw features, geometry), labelled by execution."""
 
     raw: np.ndarray
+    geometry: np.ndarray
     labels: np.ndarray
     view_of: np.ndarray
+
+    def features(self, space, basis) -> np.ndarray:
+        """The candidates as a classifier in ``space`` with ``basis`` sees them."""
+        return space.transform(self.raw, self.geometry, basis)
 
     @property
     def positives(self) -> int:
@@ -50,22 +36,12 @@ class LabelledSet:
 
 
 def look(session, device: str, skill: str, count: int, rng: np.random.Generator,
-         sigma=None) -> View:
-    """Stow the tool, look at the device's hint, capture, sample ``count`` candidates with the
-    skill's search prior (as practice does) and compute their features."""
-    from perception.candidates import sample_candidates
-    from perception.cloud import RegisteredCloud
-    robot = session.robot
-    info = session.store.device(device)
-    reference = map_to_base(info.hint, robot.estimated_pose())
-    finish(robot.move_tool_home())
-    finish(robot.look_at(reference))
-    frame = robot.capture()
-    cloud = RegisteredCloud.from_frame(frame)
-    sigma = sigma if sigma is not None else session.registry.get(skill).search_sigma
-    indices = np.asarray(sample_candidates(cloud, reference, sigma, count, rng))
-    raw = np.asarray(session.settings.features.compute(frame.rgb, cloud.pixels[indices]))
-    return View(frame, cloud, reference, indices, raw)
+         sigma=None):
+    """Stow the tool, look at the device, capture, sample ``count`` candidates with the skill's
+    search prior (or ``sigma``) and featurise them — the executive's own Perceive routine."""
+    from executive.looking import LookRequest, look as executive_look
+    handles = dict(session.handles(), rng=rng)
+    return finish(executive_look(handles, LookRequest(device, skill, count, sigma=sigma)))
 
 
 def new_view(session, device: str, pose_index: int, seed: int) -> None:
@@ -97,7 +73,7 @@ def heldout_set(session, device: str, skill: str, *, views: int, per_view: int, 
     more of them on the device, so the set holds enough successes to score)."""
     from executive.evaluation.config import derive_seed
     info = session.store.device(device)
-    raws, labels, view_of = [], [], []
+    raws, geometry, labels, view_of = [], [], [], []
     for v in range(views):
         s = derive_seed(seed, "heldout", device, skill, v)
         rng = np.random.default_rng(s)
@@ -109,11 +85,13 @@ def heldout_set(session, device: str, skill: str, *, views: int, per_view: int, 
         session.world.set_device_state(device, **start_state(kind, pair, skill))
         sigma = np.asarray(session.registry.get(skill).search_sigma, float) * sigma_scale
         view = look(session, device, skill, per_view, rng, sigma=tuple(sigma))
-        raws.append(view.raw)
+        raws.append(view.raw_features)
+        geometry.append(view.geometry)
         labels.append(label_by_execution(session, device, skill, view.points, kind=kind,
                                          pair=pair))
         view_of.append(np.full(len(view.indices), v))
     if not raws:
         return LabelledSet(np.zeros((0, session.settings.features.dim), np.float32),
-                           np.zeros(0, bool), np.zeros(0, int))
-    return LabelledSet(np.concatenate(raws), np.concatenate(labels), np.concatenate(view_of))
+                           np.zeros((0, 3)), np.zeros(0, bool), np.zeros(0, int))
+    return LabelledSet(np.concatenate(raws), np.concatenate(geometry), np.concatenate(labels),
+                       np.concatenate(view_of))

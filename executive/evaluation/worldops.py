@@ -81,3 +81,13 @@ class MiscalibratedRobot:
 
     def __getattr__(self, name: str):
         return getattr(self._robot, name)
+
+
+def scale_navigation_error(session, factor: float) -> None:
+    """Make the simulated base localise ``factor`` times worse (forward, lateral, heading σ):
+    a robot whose base is not as good as the paper's."""
+    if factor == 1.0:
+        return
+    model = session.world.navigation_error
+    session.world.navigation_error = type(model)(model.forward * factor, model.lateral * factor,
+                                                 model.heading * factor)

@@ -70,7 +70,9 @@ class ExecutiveNode(py_trees.behaviour.Behaviour):
         models = self.handles.get("models")
         if models is None and self.store is not None:
             from learning.models import SkillModels
-            models = self.handles["models"] = SkillModels(self.store)
+            settings = self.handles.get("settings")
+            space = settings.feature_space() if settings is not None else None
+            models = self.handles["models"] = SkillModels(self.store, space)
         return models
 
     def update(self) -> Status:

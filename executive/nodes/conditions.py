@@ -41,11 +41,14 @@ class Converged(ExecutiveNode):
                 return self.succeed(f"converged: {pos} successes and no failure — nothing to "
                                     f"tell apart")
             return self.fail("not converged: no classifier yet (needs a success and a failure)")
-        untried = [i for i in range(len(state.capture.indices)) if i not in state.tried]
-        if not untried:
+        untried = np.array([i for i in range(len(state.capture.indices))
+                            if i not in state.tried], dtype=int)
+        if not untried.size:
             return self.succeed("converged: every candidate of this view is labelled")
-        from learning import select
-        pick = select("active", model, state.capture.features[untried], self.handles["rng"])
+        from executive.querying import borrows, build_query, make_strategy
+        query = build_query(self.handles, device, skill, state.capture, untried)
+        pick = make_strategy("active", self.handles["settings"], self.handles,
+                             borrowed=borrows(self.handles, device, skill)).select(query)
         if pick.index is None and pick.converged:
             state.converged = True
             return self.succeed(f"converged: {pick.reason}")

@@ -38,7 +38,8 @@ class Record(ExecutiveNode):
             label=bool(outcome.success),
             point=np.asarray(capture.points[chosen], float), frame_id=capture.frame_id,
             pose_id=capture.pose_id, origin=self.config["origin"] or self.context.origin,
-            stamp=time.time(), tag=self.context.tag)
+            stamp=time.time(), tag=self.context.tag,
+            reference=None if capture.located is None else np.asarray(capture.located, float))
         self.store.append(device, skill, example)
         state.tried.add(chosen)
         state.labels += 1

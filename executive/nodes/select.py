@@ -6,10 +6,21 @@ import numpy as np
 from executive.nodes.base import ExecutiveNode, Status
 from skills.params import REQUIRED, Param
 
-__all__ = ["SelectPoint", "LEARNING_STRATEGIES", "STRATEGIES"]
+__all__ = ["SelectPoint", "LEARNING_STRATEGIES", "STRATEGIES", "execution_point"]
 
-LEARNING_STRATEGIES = ("active", "closest", "random")
+LEARNING_STRATEGIES = ("active", "closest", "random", "explore")   # the built-ins
 STRATEGIES = LEARNING_STRATEGIES + ("mode",)
+
+
+def execution_point(settings, points: np.ndarray, decision: np.ndarray) -> tuple[int, str]:
+    """Where to act during execution, among candidates with these ``decision`` values: the
+    deepest point of the predicted success region (``execution_choice="deepest"``) or the
+    paper's density mode of the positives (``"kde"``, weighted as ``mode_weighting`` says)."""
+    from learning.choice import choose_point, deepest_point
+    if settings.execution_choice == "deepest":
+        return deepest_point(points, decision)
+    weighting = settings.mode_weighting
+    return choose_point(points, decision, weights=None if weighting == "none" else weighting)
 
 
 class SelectPoint(ExecutiveNode):
@@ -50,7 +61,7 @@ class SelectPoint(ExecutiveNode):
         model = self.models.get(device, skill)
         state.decision = (None if model is None or capture.features is None
                           else np.asarray(model.decision_function(capture.features), float))
-        if model is None or capture.features is None:
+        if capture.features is None or (model is None and strategy == "mode"):
             choice, reason = self._without_model(strategy, capture, untried)
         elif strategy == "mode":
             choice, reason = self._mode(model, capture, untried)
@@ -71,22 +82,20 @@ class SelectPoint(ExecutiveNode):
         return untried[int(rng.integers(untried.size))], "no classifier yet: random candidate"
 
     def _mode(self, model, capture, untried):
-        from learning import choose_point
         decision = np.asarray(model.decision_function(capture.features[untried]))
-        weighting = self.handles["settings"].mode_weighting
-        i, reason = choose_point(capture.points[untried], decision,
-                                 weights=None if weighting == "none" else weighting)
+        i, reason = execution_point(self.handles["settings"], capture.points[untried], decision)
         return untried[int(i)], reason
 
     def _learning(self, strategy, model, capture, untried, state):
-        from learning import select
-        rng = self.handles["rng"]
-        pick = select(strategy, model, capture.features[untried], rng)
+        from executive.querying import borrows, build_query, make_strategy
+        device, skill = self.config["device"], self.config["skill"]
+        query = build_query(self.handles, device, skill, capture, untried)
+        pick = make_strategy(strategy, self.handles["settings"], self.handles,
+                             borrowed=borrows(self.handles, device, skill)).select(query)
         if pick.index is None:
             state.converged = bool(pick.converged)
-            if self.config["when_converged"] == "closest":
-                pick2 = select("closest", model, capture.features[untried], rng)
-                if pick2.index is not None:
-                    return untried[int(pick2.index)], f"converged; closest to the boundary"
+            if self.config["when_converged"] == "closest" and len(untried):
+                margins = np.abs(np.asarray(model.decision_function(query.features)))
+                return untried[int(np.argmin(margins))], "converged; closest to the boundary"
             return None, f"converged: {pick.reason}" if pick.converged else pick.reason
         return untried[int(pick.index)], pick.reason

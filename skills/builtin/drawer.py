@@ -142,6 +142,8 @@ class DrawerClose(_Drawer):
               0.05, 0.4),
         Param("contact_gap", float, 0.1, "contact may drop out this long and still count as "
               "staying in contact (s)", 0.0, 1.0),
+        Param("probe", float, 0.02, "after a push that ran its whole way, how far a slow probe "
+              "pushes on to feel the closed drawer (m)", 0.005, 0.05),
     )
     closed_for_reach = True
 
@@ -163,19 +165,41 @@ class DrawerClose(_Drawer):
             track["x"] = x
             return "blocked" if track["still"] >= 6 else None
 
-        target = before.tool_position + cfg["push_distance"] * FORWARD
-        if not robot.reachable(target):
-            target = before.tool_position + 0.5 * cfg["push_distance"] * FORWARD
-        yield from watch(robot.move_tool(target, speed=cfg["pull_speed"]), budget, pushing)
-        after = sense(robot, contact_travel=track["travel"])
+        target = before.tool_position + _reachable_push(robot, before.tool_position,
+                                                        cfg["push_distance"]) * FORWARD
+        ended = yield from watch(robot.move_tool(target, speed=cfg["pull_speed"]), budget,
+                                 pushing)
+        stopped = getattr(ended, "reason", "") == "blocked"
+        probe = robot.tool_position() + cfg["probe"] * FORWARD
+        if getattr(ended, "reached", False) and robot.reachable(probe):
+            # the push ran its whole way: a closed drawer stops a short, slow probe at once
+            track["still"], track["x"] = 0, robot.tool_position()[0]
+            ended = yield from watch(robot.move_tool(probe, speed=cfg["speed"]), budget, pushing)
+            stopped = getattr(ended, "reason", "") == "blocked"
+        after = sense(robot, contact_travel=track["travel"], stopped=float(stopped))
         next_point = after.tool_position
         back = robot.tool_position() - 0.05 * FORWARD
         yield from budget.run(robot.move_tool(back, speed=cfg["transit_speed"]))
         ok = self.verify(before, after)
+        ending = "until the drawer stopped against the cabinet" if stopped else \
+            "without the drawer stopping (not closed)"
         return Outcome(ok, next_point, f"pushed {after.values['contact_travel'] * 100:.1f} cm "
-                                       f"in contact")
+                                       f"in contact, {ending}")
 
     def verify(self, before: Sensed, after: Sensed) -> bool:
-        """The tool stayed in contact while it travelled at least ``min_travel``."""
+        """The tool stayed in contact while it travelled at least ``min_travel``, and the push
+        ended with the drawer stopping the tool (it hit its closed end stop)."""
         return bool(before.contact
-                    and after.values.get("contact_travel", 0.0) >= self.config["min_travel"])
+                    and after.values.get("contact_travel", 0.0) >= self.config["min_travel"]
+                    and after.values.get("stopped", 0.0) > 0.5)
+
+
+def _reachable_push(robot: Robot, start: np.ndarray, distance: float) -> float:
+    """How far along FORWARD from ``start`` the tool can push, up to ``distance``."""
+    if robot.reachable(start + distance * FORWARD):
+        return distance
+    low, high = 0.0, distance
+    for _ in range(12):
+        middle = 0.5 * (low + high)
+        low, high = (middle, high) if robot.reachable(start + middle * FORWARD) else (low, middle)
+    return low

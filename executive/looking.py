@@ -1,0 +1,185 @@
+"""Seeing a device for a skill: capture, locate the device, sample candidates, compute features.
+
+One routine, :func:`look`, used by the :class:`~executive.nodes.perceive.Perceive` node and by
+the evaluation alike (a generator: the head and the arm move first, one ``yield`` per tick).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Generator
+
+import numpy as np
+
+from executive.context import Capture
+from learning.errors import StoreError
+from perception.errors import PerceptionError
+
+__all__ = ["LookRequest", "look", "map_to_base", "stored_basis", "LANDMARK"]
+
+LANDMARK = "landmark"           # the store's array group of a skill's landmark
+
+
+def map_to_base(point_map: np.ndarray, pose) -> np.ndarray:
+    """A map-frame point in the base frame of a robot believed to stand at ``pose``."""
+    T = np.linalg.inv(pose.matrix())
+    return (T @ np.append(np.asarray(point_map, float)[:3], 1.0))[:3]
+
+
+def stored_basis(store, device: str, skill: str):
+    """The PCA basis stored for (device, skill), or None."""
+    record = store.skill_record(device, skill)
+    return None if record is None else record.basis
+
+
+@dataclass(frozen=True)
+class LookRequest:
+    """What to look at: the skill, how many candidates, around what, with which prior.
+
+    ``centre`` (base frame) replaces the device's reference as the centre of the search prior
+    (the point a complement handed over); ``sigma`` replaces the skill's search σ (a number for
+    a spherical prior); ``fit_basis`` fits and stores the PCA basis on this capture (the tour).
+    """
+
+    device: str
+    skill: str
+    count: int
+    centre: np.ndarray | None = None
+    sigma: Any = None
+    fit_basis: bool = False
+    pose_id: int | None = None
+    on_device: bool = False
+
+
+def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None, Capture]:
+    """Stow the tool, look at the device, capture, locate it, sample and featurise candidates.
+
+    ``handles`` are a tree's handles (robot, store, models, registry, rng, settings). The
+    device's reference is its stored hint seen from the believed pose; with the settings'
+    ``localize`` the skill's landmark (cut from its first capture) is found in this capture and
+    the reference moves to where the device really is.
+    """
+    robot, store, settings = handles["robot"], handles["store"], handles["settings"]
+    device, skill = request.device, request.skill
+    believed = map_to_base(store.device(device).hint, robot.estimated_pose())
+    gaze = believed if request.centre is None else np.asarray(request.centre, float)
+    yield from robot.move_tool_home()
+    yield from robot.look_at(gaze)
+    from perception.candidates import sample_candidates
+    from perception.cloud import RegisteredCloud
+    frame = robot.capture()
+    cloud = RegisteredCloud.from_frame(frame)
+    located, score = _locate(store, settings, device, skill, frame, cloud, believed,
+                             handles["rng"])
+    region = None
+    if request.on_device:
+        from perception.device_region import find_device
+        region = find_device(frame, cloud, located, seed=int(handles["rng"].integers(2 ** 31)))
+    if request.centre is not None:
+        centre = np.asarray(request.centre, float)
+    elif region is not None and region.found:
+        centre = region.centre
+    else:
+        centre = located + _success_offset(handles, device, skill)
+    sigma = request.sigma if request.sigma else handles["registry"].get(skill).search_sigma
+    centre = _in_view(cloud, [centre, located, believed], sigma,
+                      settings.max_reference_offset, device)
+    allowed = region.near if region is not None and region.found else None
+    indices = sample_candidates(cloud, centre, sigma, request.count, handles["rng"],
+                                allowed=allowed)
+    if len(indices) < 2:
+        raise PerceptionError(f"only {len(indices)} candidate point(s) near the reference "
+                              f"of '{device}'")
+    raw = np.asarray(_extractor(store, settings, device, skill, frame)
+                     .compute(frame.rgb, cloud.pixels[indices]))
+    basis = _basis(handles, request, raw, frame)
+    geometry = cloud.points[indices] - located
+    space = handles["models"].space
+    features = space.transform(raw, geometry, basis)
+    return Capture(frame, cloud, centre, np.asarray(indices), raw, features, request.pose_id,
+                   located=located, located_score=score)
+
+
+def _in_view(cloud, centres: list[np.ndarray], sigma, limit: float, device: str
+             ) -> np.ndarray:
+    """The first of ``centres`` with cloud points within 3 σ of it (the device may not be
+    where the learned prior expects it: a drawer that is not open after all)."""
+    from perception.candidates import prior_log_weights
+    sigma = np.broadcast_to(np.asarray(sigma, float), (3,))
+    nearest = np.inf
+    for centre in centres:
+        nearest = min(nearest, float(np.linalg.norm(cloud.points[cloud.nearest(centre)]
+                                                    - centre)))
+        if nearest <= limit and prior_log_weights(cloud.points, centre, sigma).max() >= -4.5:
+            return centre
+    raise PerceptionError(f"device '{device}' is out of view: the nearest point of the cloud "
+                          f"is {nearest:.2f} m from its reference")
+
+
+def _locate(store, settings, device: str, skill: str, frame, cloud, believed: np.ndarray,
+            rng) -> tuple[np.ndarray, float | None]:
+    """The device's reference in this capture — the centre of the device's region in the
+    capture its landmark was cut from — found from the skill's landmark, or from the belief.
+    A skill without a landmark gets one cut from this capture (its first)."""
+    if not settings.localize:
+        return believed, None
+    from perception.landmark import Landmark, locate
+    arrays = store.skill_arrays(device, skill, LANDMARK)
+    if not arrays:
+        from perception.device_region import find_device
+        region = find_device(frame, cloud, believed, seed=int(rng.integers(2 ** 31)))
+        anchor = region.centre - believed if region.found else np.zeros(3)
+        landmark = Landmark.from_frame(frame, believed)
+        store.set_skill_arrays(device, skill, LANDMARK, {**landmark.to_arrays(),
+                                                         "anchor": anchor})
+        return believed + anchor, 1.0
+    anchor = np.asarray(arrays.get("anchor", np.zeros(3)), float)
+    found = locate(frame, Landmark.from_arrays(arrays), believed,
+                   search_m=settings.localize_search, refine_m=settings.localize_refine)
+    return (found.point + anchor, found.score) if found.found else (believed + anchor, None)
+
+
+def _success_offset(handles, device: str, skill: str) -> np.ndarray:
+    """Where the skill's successes lie, on average, relative to the located reference (zero
+    before the first success, or unless the settings centre the prior on them)."""
+    if not handles["settings"].centre_on_successes:
+        return np.zeros(3)
+    points, references, labels = handles["store"].example_positions(device, skill)
+    geometry = (points - references)[labels == 1]
+    geometry = geometry[np.all(np.isfinite(geometry), axis=1)]
+    return geometry.mean(axis=0) if len(geometry) else np.zeros(3)
+
+
+def _extractor(store, settings, device: str, skill: str, frame) -> Any:
+    """The feature extractor the skill's basis was fitted with (the session's for a new
+    device); a capture of another size than the tour's cannot use that basis."""
+    record = store.skill_record(device, skill)
+    if record is None or not record.features:
+        return settings.features
+    from perception.features import PatchFeatures
+    stored = dict(record.features)
+    size = stored.pop("image_size", None)
+    if size is not None and tuple(size) != (frame.width, frame.height):
+        raise StoreError(f"'{skill}' on '{device}' was learned from {size[0]}x{size[1]} "
+                         f"images; this camera gives {frame.width}x{frame.height} — use "
+                         f"--image-size {size[0]}x{size[1]} or another store")
+    return PatchFeatures.from_dict(stored)
+
+
+def _basis(handles: dict[str, Any], request: LookRequest, raw: np.ndarray, frame) -> Any:
+    store, settings = handles["store"], handles["settings"]
+    device, skill = request.device, request.skill
+    basis = stored_basis(store, device, skill)
+    if basis is not None or not request.fit_basis:
+        if basis is None:
+            raise StoreError(f"skill '{skill}' on '{device}' has no PCA basis — run the home "
+                             f"tour for '{device}' first")
+        return basis
+    from learning import PCABasis
+    n = max(1, min(settings.pca_components, len(raw) - 1, raw.shape[1]))
+    basis = PCABasis(n_components=n).fit(raw)
+    complement = handles["registry"].get(skill).complement
+    for name in (skill, complement):
+        if stored_basis(store, device, name) is None:
+            store.set_skill(device, name, basis=basis, features={
+                **settings.features.to_dict(), "image_size": [frame.width, frame.height]})
+    return basis

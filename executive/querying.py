@@ -1,0 +1,69 @@
+"""Asking a query strategy what to label next, from a tree's handles and the current capture."""
+from __future__ import annotations
+
+import functools
+from typing import Any
+
+import numpy as np
+
+__all__ = ["strategy_registry", "make_strategy", "build_query", "learning_strategy_names"]
+
+
+@functools.lru_cache(maxsize=1)
+def _discovered():
+    from learning.strategies import StrategyRegistry
+    return StrategyRegistry.discover()
+
+
+def strategy_registry(handles: dict[str, Any] | None = None):
+    """The query strategies of this process (a handle ``strategies`` if the caller gave one)."""
+    given = (handles or {}).get("strategies")
+    return given if given is not None else _discovered()
+
+
+def learning_strategy_names(handles: dict[str, Any] | None = None) -> list[str]:
+    """Every registered query strategy's name."""
+    return strategy_registry(handles).names()
+
+
+def make_strategy(name: str, settings: Any, handles: dict[str, Any] | None = None, *,
+                  borrowed: bool = False):
+    """An instance of strategy ``name`` with the run's settings for the built-ins' options;
+    ``borrowed``: the classifier also learns from other devices' examples (fewer own labels of
+    each class are then enough before the stop rule may end learning)."""
+    options: dict[str, Any] = {}
+    if name == "active":
+        minimum = settings.prior_min_per_class if borrowed else settings.min_per_class
+        options = dict(stop=settings.stop_rule, min_per_class=minimum,
+                       stable_labels=settings.stable_labels, stable_kappa=settings.stable_kappa)
+    elif name == "explore":
+        options = dict(spacing=settings.explore_spacing)
+    options.update(getattr(settings, "strategy_options", {}).get(name, {}))
+    return strategy_registry(handles).create(name, **options)
+
+
+def build_query(handles: dict[str, Any], device: str, skill: str, capture, untried: np.ndarray):
+    """What a strategy sees of the untried candidates ``untried`` of ``capture``."""
+    from learning.strategies import Query
+    store, models = handles["store"], handles["models"]
+    positions = tried = None
+    geometry = capture.geometry
+    if geometry is not None:
+        positions = geometry[untried]
+        tried = tried_positions(store, device, skill)
+    return Query(np.asarray(capture.features)[untried], handles["rng"],
+                 models.get(device, skill), store.counts(device, skill), positions, tried,
+                 lambda k: models.earlier(device, skill, k))
+
+
+def borrows(handles: dict[str, Any], device: str, skill: str) -> bool:
+    """Whether the classifier of (device, skill) learns from other devices' examples too."""
+    return len(handles["models"].borrowed(device, skill)) > 0
+
+
+def tried_positions(store, device: str, skill: str) -> np.ndarray:
+    """Where the skill was tried on the device, relative to the located reference of each try's
+    capture (examples without a located reference are left out)."""
+    points, references, _ = store.example_positions(device, skill)
+    geometry = points - references
+    return geometry[np.all(np.isfinite(geometry), axis=1)]
