@@ -1,7 +1,8 @@
 """The built-in skills in the simulated home (``worlds.SimWorld``, small images).
 
-From each tour stop's parking pose in ``aware_home``, every skill of the stop's pair succeeds at
-a good point on its device and fails at a bad one, as the ground truth confirms.
+From each tour stop's parking pose in ``aware_home`` and in the held-out ``canal_flat``, every
+skill of the stop's pair succeeds at a good point on its device and fails at a bad one, as the
+ground truth confirms.
 """
 from __future__ import annotations
 
@@ -27,12 +28,21 @@ BAD = {"light_switch.up": (0, 1.5 * CM), "light_switch.down": (0, -1.5 * CM),
        "drawer.open": (0, 4 * CM), "drawer.close": (0, 0)}   # close: the drawer is shut
 
 
+HOMES = ("aware_home", "canal_flat")
+
+
 @pytest.fixture(scope="module")
-def world():
+def worlds_by_home():
     from worlds.sim import SimWorld
-    sim = SimWorld("aware_home", seed=4, image_size=(80, 60))
-    yield sim
-    sim.close()
+    opened = {}
+
+    def world(home):
+        if home not in opened:
+            opened[home] = SimWorld(home, seed=4, image_size=(80, 60))
+        return opened[home]
+    yield world
+    for sim in opened.values():
+        sim.close()
 
 
 def _point(world, stop, name, y, z):
@@ -45,12 +55,14 @@ def _point(world, stop, name, y, z):
 
 def _stops():
     from worlds.home import load_home
-    return [(stop.device, name) for stop in load_home("aware_home").tour for name in stop.skills]
+    return [(home, stop.device, name) for home in HOMES for stop in load_home(home).tour
+            for name in stop.skills]
 
 
-@pytest.mark.parametrize("device, name", _stops())
-def test_skill_works_in_the_simulated_home(world, device, name):
+@pytest.mark.parametrize("home, device, name", _stops())
+def test_skill_works_in_the_simulated_home(worlds_by_home, home, device, name):
     """Good point: the device changes and the skill says so; bad point: neither."""
+    world = worlds_by_home(home)
     stop = next(s for s in world.home.tour if s.device == device)
     for where, expected in ((GOOD[name], True), (BAD[name], False)):
         start = dict(START[name])

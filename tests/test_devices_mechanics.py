@@ -8,7 +8,8 @@ import pybullet as p
 import pytest
 
 from homeskills.errors import ConfigError
-from worlds.devices import APPEARANCE, MECHANICS, build_device
+from worlds.devices import build_device
+from worlds.kinds import device_kind
 from worlds.engine import new_client
 
 
@@ -81,19 +82,23 @@ def test_drawer_handle_is_invisible_to_depth(client):
 
 def test_build_rejects_bad_specs(client):
     """Unknown kinds, bad sizes and unknown mechanics keys are config errors that say so."""
-    with pytest.raises(ConfigError, match="unknown kind 'lamp'"):
+    with pytest.raises(ConfigError, match="no device kind named 'lamp'"):
         build_device(client, types.SimpleNamespace(name="x", kind="lamp", size=(1, 1),
                                                    mechanics=None, appearance=None), np.eye(4))
     with pytest.raises(ConfigError, match="size"):
         build_device(client, types.SimpleNamespace(name="x", kind="toggle", size=(0.07, 0),
                                                    mechanics=None, appearance=None), np.eye(4))
-    with pytest.raises(ConfigError, match="lever_lenght.*valid"):
+    with pytest.raises(ConfigError, match="mechanics: unknown key 'lever_lenght' — did you mean "
+                                          "'lever_length'.*valid"):
         build_device(client, _spec("toggle", mechanics={"lever_lenght": 0.02}), np.eye(4))
 
 
 def test_mechanics_and_appearance_come_from_mappings(client):
-    """Mappings of dataclass fields configure a device; every kind has both dataclasses."""
-    assert set(MECHANICS) == set(APPEARANCE) == {"toggle", "rocker", "drawer"}
+    """Mappings of the kind's declared fields configure a device; a bad value names the field."""
+    assert {"throw", "initially_on"} <= set(device_kind("toggle").mechanics.names)
+    with pytest.raises(ConfigError, match="devices/test-toggle/mechanics: 'throw' must be "
+                                          "between 0.05 and 1.2, got 5.0"):
+        build_device(client, _spec("toggle", mechanics={"throw": 5.0}), np.eye(4))
     device = build_device(client, _spec("toggle", mechanics={"throw": 0.4, "initially_on": True},
                                         appearance={"plate_texture": "ornate"}), np.eye(4))
     assert device.mechanics.throw == 0.4

@@ -36,7 +36,15 @@ def _load_error(tmp_path: Path, text: str) -> ConfigError:
     return info.value
 
 
-@pytest.mark.parametrize("name", ["hrl_lab", "aware_home"])
+SHIPPED = sorted(p.stem for p in HOMES_DIR.glob("*.yaml"))
+
+
+def test_the_three_homes_are_shipped():
+    """The paper's two sites and the held-out third home are in worlds/homes/."""
+    assert {"hrl_lab", "aware_home", "canal_flat"} <= set(SHIPPED)
+
+
+@pytest.mark.parametrize("name", SHIPPED)
 def test_shipped_homes_load_with_a_full_tour(name):
     """Each shipped home loads, and every device has a tour stop with 8 far practice poses."""
     home = worlds.load_home(name)
@@ -61,10 +69,33 @@ def test_aware_home_has_the_papers_five_devices():
     assert kinds == ["drawer", "drawer", "rocker", "toggle", "toggle"]
     for spec in home.devices.values():
         if spec.kind == "drawer":
-            assert 0.4 <= spec.position[2] <= 0.8 and spec.housing is not None
+            assert 0.4 <= spec.position[2] <= 0.8 and len(spec.placement["housing"]) == 3
+            assert spec.footprint() is not None
         else:
             assert 1.0 <= spec.position[2] <= 1.2 and home.rooms
             assert any(r.name == spec.light and r.light for r in home.rooms)
+
+
+def test_canal_flat_has_two_devices_of_each_kind_unlike_the_papers():
+    """canal_flat (held out): two of each kind, each switch lighting its own room, practice
+    in the device's room, sizes and hint offsets that are neither the paper homes' nor alike."""
+    home = worlds.load_home("canal_flat")
+    kinds = sorted(d.kind for d in home.devices.values())
+    assert kinds == ["drawer", "drawer", "rocker", "rocker", "toggle", "toggle"]
+    paper = [d for h in ("hrl_lab", "aware_home") for d in worlds.load_home(h).devices.values()]
+    lights = [d.light for d in home.devices.values() if d.light is not None]
+    assert len(set(lights)) == len(lights)
+    offsets = []
+    for stop in home.tour:
+        spec = home.devices[stop.device]
+        room = home.room_at(*spec.position[:2] + 0.1 * spec.normal[:2])
+        if spec.light is not None:
+            assert room.name == spec.light and room.light is not None
+        assert all(home.room_at(p.x, p.y) is room for p in stop.practice_poses)
+        assert all(spec.size != d.size for d in paper if d.kind == spec.kind)
+        local = np.linalg.inv(spec.T_map_device) @ np.append(stop.hint, 1.0)
+        offsets.append(tuple(np.round(local[1:3], 3)))
+    assert len(set(offsets)) == len(offsets)
 
 
 def test_unknown_device_key_names_line_and_suggests(tmp_path):
@@ -72,8 +103,8 @@ def test_unknown_device_key_names_line_and_suggests(tmp_path):
     text = AWARE.replace("    light: kitchen\n", "    light: kitchen\n    facng: 3\n")
     err = _load_error(tmp_path, text)
     assert err.line == _line_of(text, "facng: 3")
-    assert re.search(r"home\.yaml:\d+: device 'orange_switch': unknown key 'facng' — did you "
-                     r"mean 'facing'\? \(valid: ", str(err))
+    assert re.search(r"home\.yaml:\d+:5: devices/orange_switch: unknown key 'facng' — did you "
+                     r"mean 'facing'\? \(valid: name, kind, position, facing, .*, light\)$", str(err))
 
 
 def test_unknown_appearance_key_is_checked_against_the_kind(tmp_path):
@@ -98,7 +129,7 @@ def test_missing_device_field(tmp_path):
     text = AWARE.replace("    safe_zone: {half_extents: [0.08, 0.15, 0.15]}\n\n  - name: ornate",
                          "\n  - name: ornate")
     err = _load_error(tmp_path, text)
-    assert "device 'orange_switch': missing field 'safe_zone'" in str(err)
+    assert "devices/orange_switch: missing key 'safe_zone' (mapping: " in str(err)
     assert err.line == _line_of(text, "- name: orange_switch")
 
 

@@ -2,7 +2,8 @@
 
 ``load_home`` reads and validates a home file (no pybullet needed); ``SimWorld`` builds it in its
 own DIRECT pybullet client and exposes ``world.robot`` (a ``SimRobot`` implementing
-``skills.Robot``) plus ground truth for tests and evaluation only.
+``skills.Robot``) plus ground truth for tests and evaluation only. Each device's kind comes from
+:mod:`worlds.kinds` (the entry-point group ``homeskills.devices``).
 """
 from __future__ import annotations
 

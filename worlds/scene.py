@@ -1,8 +1,8 @@
-"""The home around the devices: floor, walls, furniture, dressers that hold the drawers, and the
-lighting of each render (daylight that drifts, plus the ceiling lights that are switched on).
+"""The home around the devices: floor, walls, furniture, the devices' fixtures, and the lighting
+of each render (daylight that drifts, plus the ceiling lights that are switched on).
 
-Everything here is static geometry with procedural textures; the devices themselves are built by
-``worlds.devices.build_device``.
+Everything here is static geometry with procedural textures; the devices themselves (and their
+fixtures, such as a drawer's dresser) are built as their kinds say (:mod:`worlds.kinds`).
 """
 from __future__ import annotations
 
@@ -15,9 +15,10 @@ import numpy as np
 import pybullet as p
 
 from worlds import meshes, textures
-from worlds.home import DeviceSpec, Furniture, Home, Wall
+from worlds.homemodel import Furniture, Home, Wall
 
-__all__ = ["build_scene", "Lighting", "LightingModel", "surface_texture"]
+__all__ = ["build_scene", "Lighting", "LightingModel", "surface_texture", "surface_box",
+           "FloorFrame"]
 
 _PX_PER_M = 160        # texture resolution of walls and furniture
 _MAX_PX = 1024
@@ -51,15 +52,15 @@ def surface_texture(surface: str, color: Sequence[float], size: tuple[int, int],
     return textures.paint(rng, size, color)
 
 
-def _box(client: int, name: str, centre_map: Sequence[float], half: Sequence[float], yaw: float,
-         surface: str, color: Sequence[float]) -> int:
-    """A static textured box; the texture is sized for the box's largest face."""
+def surface_box(client: int, name: str, centre_map: Sequence[float], half: Sequence[float],
+                yaw: float, surface: str, color: Sequence[float]) -> int:
+    """A static box with the procedural texture of ``surface``, sized for its largest face."""
     dims = sorted((2 * h for h in half), reverse=True)
     tex = surface_texture(surface, color, _texture_size(dims[0], dims[1]), name)
     return meshes.static_box(client, half, tex, centre_map, yaw, name=name)
 
 
-class _Placer:
+class FloorFrame:
     """Positions in a local frame (origin on the floor, x forward, yaw about z) → map."""
 
     def __init__(self, origin: Sequence[float], yaw: float):
@@ -73,15 +74,15 @@ class _Placer:
 
 
 def build_scene(client: int, home: Home) -> list[int]:
-    """Create the floor, walls, furniture and drawer dressers; return the body ids."""
+    """Create the floor, walls, furniture and the devices' fixtures (a drawer's dresser, as its
+    kind says); return the body ids."""
     bodies = [_build_floor(client, home)]
     for i, wall in enumerate(home.walls):
         bodies.append(_build_wall(client, wall, f"wall{i}"))
     for item in home.furniture:
         bodies += _build_furniture(client, item)
     for spec in home.devices.values():
-        if spec.kind == "drawer" and spec.housing is not None:
-            bodies += _build_dresser(client, spec)
+        bodies += spec.device_kind.fixtures(client, spec)
     return bodies
 
 
@@ -116,7 +117,7 @@ def _build_wall(client: int, wall: Wall, name: str) -> int:
 def _build_furniture(client: int, item: Furniture) -> list[int]:
     """Furniture in its own frame: x = its depth axis (front at +x), y = width, z up."""
     width, depth, height = item.size
-    place = _Placer(item.position, item.yaw)
+    place = FloorFrame(item.position, item.yaw)
     color, surf, n = item.color, item.surface, item.name
     parts: list[tuple[str, Sequence[float], Sequence[float], str, Sequence[float]]] = []
     darker = tuple(0.7 * c for c in color)
@@ -183,55 +184,8 @@ def _build_furniture(client: int, item: Furniture) -> list[int]:
     else:  # cabinet, box
         parts.append(("body", [0, 0, height / 2], [depth / 2, width / 2, height / 2], surf,
                       color))
-    return [_box(client, f"{n}-{part}", place.at(c), half, item.yaw, s, col)
+    return [surface_box(client, f"{n}-{part}", place.at(c), half, item.yaw, s, col)
             for part, c, half, s, col in parts]
-
-
-def _build_dresser(client: int, spec: DeviceSpec) -> list[int]:
-    """The dresser a drawer sits in: four blocks around the device's own cabinet frame, a top
-    that overhangs a little, and dummy drawer fronts below (no handles)."""
-    W, H, D = spec.housing
-    m, a = spec.mechanics, spec.appearance
-    margin = float(getattr(m, "cabinet_margin", 0.04))
-    gap = float(getattr(m, "gap", 0.003))
-    ow = spec.size[0] / 2 + gap + margin            # half width of the opening
-    oh = spec.size[1] / 2 + gap + margin
-    zc = float(spec.position[2])
-    off = spec.housing_offset
-    color = tuple(getattr(a, "cabinet_rgb", (0.6, 0.45, 0.3)))
-    texture = getattr(a, "cabinet_texture", "wood")
-    surf = texture if texture in ("wood", "paint", "plastic") else "paint"
-    # Device frame on the floor: origin under the face centre, x out of the face.
-    place = _Placer([spec.position[0], spec.position[1], 0.0], spec.yaw)
-    left, right = off + W / 2, off - W / 2
-    parts = []
-    if zc - oh > 0.01:
-        parts.append(("below", [-D / 2, off, (zc - oh) / 2], [D / 2, W / 2, (zc - oh) / 2]))
-    if H - (zc + oh) > 0.01:
-        parts.append(("above", [-D / 2, off, (H + zc + oh) / 2], [D / 2, W / 2,
-                                                                  (H - zc - oh) / 2]))
-    if left - ow > 0.01:
-        parts.append(("left", [-D / 2, (left + ow) / 2, zc], [D / 2, (left - ow) / 2, oh]))
-    if -ow - right > 0.01:
-        parts.append(("right", [-D / 2, (right - ow) / 2, zc], [D / 2, (-ow - right) / 2, oh]))
-    parts.append(("top", [-D / 2 + 0.01, off, H + 0.015], [D / 2 + 0.02, W / 2 + 0.02, 0.015]))
-    name = f"{spec.name}-dresser"
-    bodies = [_box(client, f"{name}-{part}", place.at(c), half, spec.yaw, surf, color)
-              for part, c, half in parts]
-    # Dummy fronts on the lower block, the same size as the real drawer, slightly proud.
-    front = tuple(getattr(a, "front_rgb", color))
-    front_surf = getattr(a, "front_texture", surf)
-    front_surf = front_surf if front_surf in ("wood", "paint", "plastic") else "paint"
-    h = spec.size[1] + 2 * gap
-    z = zc - oh - margin - h / 2
-    k = 0
-    while z - h / 2 > 0.08:
-        bodies.append(_box(client, f"{name}-dummy{k}", place.at([0.006, 0.0, z]),
-                           [0.006, spec.size[0] / 2, spec.size[1] / 2], spec.yaw, front_surf,
-                           front))
-        z -= h + 2 * margin
-        k += 1
-    return bodies
 
 
 # --------------------------------------------------------------------------------------------

@@ -1,8 +1,8 @@
 """Show a home: ``python -m worlds.show aware_home [--out DIR]``.
 
 Writes PNGs: the robot's camera view of each device from its parking pose with the lights on
-and off (drawers also open), and a top view of the home with walls, furniture, devices, parking
-and practice poses and the pointer hints.
+and off (and in each further state its kind names: a drawer open), and a top view of the home
+with walls, furniture, devices, parking and practice poses and the pointer hints.
 """
 from __future__ import annotations
 
@@ -26,9 +26,22 @@ def _run(motion) -> None:
 
 
 def _set_all_lights(world, on: bool) -> None:
+    """Every device that switches a room's light to its lit (second) or dark (first) state."""
     for name, spec in world.home.devices.items():
-        if spec.kind in ("toggle", "rocker"):
-            world.set_device_state(name, on=on)
+        kind = spec.device_kind
+        if kind.controls_light:
+            world.set_device_state(name, **kind.start_state(first=not on))
+
+
+def _shots(kind) -> list[tuple[str, bool, dict]]:
+    """(label, lights on, the device's state) of each view of a device of ``kind``: lights on and
+    off, then each further named state of a kind that does not switch a light itself."""
+    first = kind.start_state(first=True)
+    shots = [("light_on", True, first), ("light_off", False, first)]
+    if not kind.controls_light:
+        shots += [(label, True, dict(state)) for label, state in
+                  list(kind.states.items())[1:]]
+    return shots
 
 
 def device_views(world, out: Path) -> list[Path]:
@@ -36,24 +49,19 @@ def device_views(world, out: Path) -> list[Path]:
     written = []
     for stop in world.home.tour:
         spec = world.home.devices[stop.device]
+        kind = spec.device_kind
         world.place_robot(stop.parking_pose)
         centre = np.linalg.inv(stop.parking_pose.matrix()) @ np.append(spec.position, 1.0)
         _run(world.robot.look_at(centre[:3]))
-        if spec.kind == "drawer":
-            world.set_device_state(stop.device, open=0.0)
-        shots = [("light_on", True, None), ("light_off", False, None)]
-        if spec.kind == "drawer":
-            shots.append(("open", True, 0.15))
-        for label, lights, opening in shots:
+        for label, lights, state in _shots(kind):
             _set_all_lights(world, lights)
-            if opening is not None:
-                world.set_device_state(stop.device, open=opening)
+            if not kind.controls_light:
+                world.set_device_state(stop.device, **state)
             frame = world.robot.capture()
             path = out / f"{world.home.name}_{stop.device}_{label}.png"
             cv2.imwrite(str(path), frame.rgb[:, :, ::-1])
             written.append(path)
-        if spec.kind == "drawer":
-            world.set_device_state(stop.device, open=0.0)
+        world.set_device_state(stop.device, **kind.start_state(first=True))
     return written
 
 
@@ -81,9 +89,8 @@ def top_view(home: Home, path: Path) -> Path:
     for item in home.furniture:
         ax.add_patch(Polygon(item.rect().corners(), color=item.color, alpha=0.8, ec="0.3"))
         ax.text(*item.position, item.name, fontsize=6, ha="center", va="center")
-    colors = {"toggle": "tab:orange", "rocker": "tab:blue", "drawer": "tab:brown"}
     for name, spec in home.devices.items():
-        c = colors[spec.kind]
+        c = spec.device_kind.color
         footprint = spec.footprint()
         if footprint is not None:
             ax.add_patch(Polygon(footprint.corners(), color=c, alpha=0.6, ec="k"))
@@ -91,7 +98,7 @@ def top_view(home: Home, path: Path) -> Path:
         ax.annotate(f"{name}\n({spec.kind})", spec.position[:2] + 0.25 * spec.normal[:2],
                     fontsize=7, ha="center", color=c, weight="bold")
     for k, stop in enumerate(home.tour):
-        c = colors[home.devices[stop.device].kind]
+        c = home.devices[stop.device].device_kind.color
         pk = stop.parking_pose
         ax.arrow(pk.x, pk.y, 0.25 * math.cos(pk.theta), 0.25 * math.sin(pk.theta), width=0.03,
                  color=c, length_includes_head=True)
@@ -126,9 +133,9 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         from worlds.home import load_home
-        from worlds.sim import SimWorld
         width, height = (int(v) for v in args.size.lower().split("x"))
-        home = load_home(args.home)
+        home = load_home(args.home)          # before pybullet loads: its banner is no error line
+        from worlds.sim import SimWorld
         args.out.mkdir(parents=True, exist_ok=True)
         written = [top_view(home, args.out / f"{home.name}_top.png")]
         with SimWorld(home, seed=args.seed, image_size=(width, height)) as world:

@@ -4,6 +4,8 @@ Everything random — navigation error, depth noise, daylight drift, the arm's e
 draws from generators spawned from the one ``seed``, each its own stream, so the same seed gives
 the same images and outcomes and adding captures does not change navigation errors.
 Ground truth (:meth:`ground_truth`, :meth:`true_pose`) is for tests and the evaluation only.
+With :meth:`SimWorld.keep_states_in` the device states follow every change into a file, so a
+crash does not roll the home back (:mod:`worlds.statefile`).
 """
 from __future__ import annotations
 
@@ -13,9 +15,11 @@ from typing import Any
 import numpy as np
 import pybullet as p
 
+from homeskills.schema import At
 from perception.frame import Frame
 from skills.robot import Pose2D
 from worlds import engine
+from worlds.engine import STEPS_PER_TICK
 from worlds.arm import Arm, ArmConfig
 from worlds.camera import CameraSpec, HeadCamera
 from worlds.devices import build_device
@@ -23,6 +27,7 @@ from worlds.home import Home, load_home
 from worlds.navigation import NavigationErrorModel
 from worlds.robot import SimRobot
 from worlds.scene import LightingModel, build_scene
+from worlds.statefile import WorldStateFile
 
 __all__ = ["SimWorld"]
 
@@ -47,6 +52,8 @@ class SimWorld:
         self.navigation_error = navigation_error or NavigationErrorModel()
         self._steps = 0
         self._true_pose = self.home.robot.start_pose
+        self._state_file: WorldStateFile | None = None
+        self._saved_states: dict[str, dict[str, Any]] = {}
         self.client = engine.new_client(self.seed)
         try:
             self.scene_bodies = build_scene(self.client, self.home)
@@ -68,13 +75,16 @@ class SimWorld:
 
     # --- time and physics -------------------------------------------------------------------
     def step(self, n: int = 1) -> None:
-        """Run ``n`` physics steps, each preceded by every device's ``before_step``."""
+        """Run ``n`` physics steps, each preceded by every device's ``before_step``; at every
+        control tick's end the state file (if any) follows the devices."""
         devices = list(self.devices.values())
         for _ in range(int(n)):
             for device in devices:
                 device.before_step()
             p.stepSimulation(physicsClientId=self.client)
             self._steps += 1
+            if self._state_file is not None and self._steps % STEPS_PER_TICK == 0:
+                self._sync_states()
 
     def advance_clock(self, n: int = 1) -> None:
         """Let ``n`` physics steps of robot time pass without simulating them.
@@ -130,15 +140,47 @@ class SimWorld:
         device = self._device(name)
         self.arm.on_base_moved()
         device.set_state(**state)
+        if self._state_file is not None:
+            self._sync_states()
 
     def device_states(self) -> dict[str, dict[str, Any]]:
         """Each device's state as ``set_device_state`` takes it (``{'on': True}``,
-        ``{'open': 0.12}``): what a persisted home remembers between runs."""
-        out = {}
-        for name, device in self.devices.items():
-            state = device.state()
-            out[name] = {key: state[key] for key in ("on", "open") if key in state}
-        return out
+        ``{'open': 0.12}``, the fields of its kind's ``state`` schema): what a persisted home
+        remembers between runs."""
+        return {name: self.home.devices[name].device_kind.persisted(device.state())
+                for name, device in self.devices.items()}
+
+    # --- durable device states --------------------------------------------------------------
+    def keep_states_in(self, path: str | Path) -> None:
+        """Keep the device states in the file ``path``: put the devices back in the states it
+        holds (from an earlier session of this home), then rewrite it — atomically and synced —
+        after every control tick in which a device's state changed, so that a crash or
+        ``kill -9`` leaves at most the last tick's change unsaved."""
+        state_file = WorldStateFile(path, self.home.name)
+        for name, state in state_file.read().items():
+            if name in self.devices and state:
+                kind = self.home.devices[name].device_kind
+                where = At(file=str(state_file.path), path=f"devices/{name}")
+                self._device(name).set_state(**kind.state.validate(state, where))
+        self.arm.on_base_moved()
+        self._state_file = state_file
+        self._sync_states(force=True)
+
+    @property
+    def state_path(self) -> Path | None:
+        """The file the device states are kept in (:meth:`keep_states_in`), or None."""
+        return None if self._state_file is None else self._state_file.path
+
+    def save_states(self) -> None:
+        """Write the state file now (a no-op without :meth:`keep_states_in`)."""
+        if self._state_file is not None:
+            self._sync_states(force=True)
+
+    def _sync_states(self, force: bool = False) -> None:
+        states = self.device_states()
+        if force or _rounded(states) != _rounded(self._saved_states):
+            self._state_file.write(states)
+            self._saved_states = states
 
     def lights_on(self) -> dict[str, bool]:
         """Which rooms' ceiling lights are on (a room is lit when any of its switches is on)."""
@@ -159,8 +201,10 @@ class SimWorld:
 
     # --- lifetime ---------------------------------------------------------------------------
     def close(self) -> None:
-        """Disconnect the pybullet client (idempotent)."""
+        """Save the device states (when kept in a file) and disconnect the pybullet client
+        (idempotent)."""
         if self.client is not None and self.client >= 0:
+            self.save_states()
             try:
                 p.disconnect(self.client)
             except p.error:  # pragma: no cover - already gone
@@ -175,3 +219,9 @@ class SimWorld:
 
     def __repr__(self) -> str:
         return f"SimWorld({self.home.name!r}, seed={self.seed})"
+
+
+def _rounded(states: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """States with floats to the millimetre (radian/1000): changes below that are not saved."""
+    return {name: {k: round(v, 3) if isinstance(v, float) else v for k, v in state.items()}
+            for name, state in states.items()}

@@ -43,21 +43,17 @@ def _is_first(pair: tuple[str, str], skill: str) -> bool:
 
 
 def start_state(kind: str, pair: tuple[str, str], skill: str) -> dict[str, Any]:
-    """The device state a skill starts from: the first skill of the pair (on / up / open)
-    starts from off / closed, its complement from on / open."""
-    first = _is_first(pair, skill)
-    if kind == "drawer":
-        return {"open": 0.0 if first else DRAWER_OPENED}
-    return {"on": not first}
+    """The device state a skill starts from, as the device's kind says: the first skill of the
+    pair (on / up / open) starts from the kind's first state (off / closed), its complement
+    from the second (on / open)."""
+    from worlds.kinds import device_kind
+    return device_kind(kind).start_state(_is_first(pair, skill))
 
 
 def goal_reached(kind: str, pair: tuple[str, str], skill: str, truth: dict) -> bool:
-    """Whether the device's true state is the one the skill should produce."""
-    first = _is_first(pair, skill)
-    if kind == "drawer":
-        opened = float(truth.get("open", 0.0))
-        return opened > 0.08 if first else opened < 0.03
-    return bool(truth.get("on")) == first
+    """Whether the device's true state is the one the skill should produce (its kind's test)."""
+    from worlds.kinds import device_kind
+    return device_kind(kind).goal_reached(_is_first(pair, skill), truth)
 
 
 class MiscalibratedRobot:

@@ -1,56 +1,59 @@
 """Simulated devices whose success depends physically on where a finger or gripper acts.
 
-:func:`build_device` turns a home file's ``DeviceSpec`` into pybullet bodies. Per kind, the
-``mechanics`` and ``appearance`` dataclasses (fields with defaults) say what a home file may set;
-the home loader validates YAML against their fields (:data:`MECHANICS`, :data:`APPEARANCE`).
+:func:`build_device` turns a home file's ``DeviceSpec`` into pybullet bodies the way the device's
+kind says (:mod:`worlds.kinds`): it validates ``mechanics`` and ``appearance`` against the kind's
+schemas and calls the kind's ``build``. The built-in bodies: :class:`ToggleSwitch`,
+:class:`RockerSwitch`, :class:`Drawer`.
 
 ``spec.size`` is ``(width, height)`` of the device's face in metres: the wall plate of a switch,
 the drawer's front.
 """
 from __future__ import annotations
 
+import dataclasses
+import types
 from typing import Any
 
 import numpy as np
 
 from homeskills.errors import ConfigError
-from worlds.devices.base import Device, coerce
-from worlds.devices.drawer import Drawer, DrawerAppearance, DrawerMechanics
-from worlds.devices.rocker import RockerAppearance, RockerMechanics, RockerSwitch
-from worlds.devices.toggle import ToggleAppearance, ToggleMechanics, ToggleSwitch
+from homeskills.plugins import PluginError
+from homeskills.schema import At
+from worlds.devices.base import Device
+from worlds.devices.drawer import Drawer
+from worlds.devices.rocker import RockerSwitch
+from worlds.devices.toggle import ToggleSwitch
 
-__all__ = ["Device", "build_device", "MECHANICS", "APPEARANCE", "DEVICE_CLASSES",
-           "ToggleSwitch", "ToggleMechanics", "ToggleAppearance",
-           "RockerSwitch", "RockerMechanics", "RockerAppearance",
-           "Drawer", "DrawerMechanics", "DrawerAppearance"]
-
-DEVICE_CLASSES: dict[str, type[Device]] = {"toggle": ToggleSwitch, "rocker": RockerSwitch,
-                                           "drawer": Drawer}
-MECHANICS: dict[str, type] = {"toggle": ToggleMechanics, "rocker": RockerMechanics,
-                              "drawer": DrawerMechanics}
-APPEARANCE: dict[str, type] = {"toggle": ToggleAppearance, "rocker": RockerAppearance,
-                               "drawer": DrawerAppearance}
+__all__ = ["Device", "build_device", "ToggleSwitch", "RockerSwitch", "Drawer"]
 
 
-def build_device(client: int, spec: Any, T_map_device: np.ndarray) -> Device:
-    """Create the bodies of device ``spec`` (a ``worlds.home.DeviceSpec``) at ``T_map_device``.
-
+def build_device(client: int, spec: Any, T_map_device: np.ndarray, *, kind: Any = None
+                 ) -> Device:
+    """Create the bodies of device ``spec`` (a ``worlds.home.DeviceSpec``, or anything with
+    ``name``, ``kind``, ``size`` and optional ``mechanics`` / ``appearance`` mappings) at
     ``T_map_device``: origin at the centre of the device's face, +x the face normal into the
-    room, z up. Switches sit on a wall whose surface is at x = −plate_thickness; a drawer brings
-    its cabinet. ``spec.mechanics`` / ``spec.appearance`` may be the kind's dataclasses, mappings
-    of their fields, or None (defaults).
-    """
-    kind = spec.kind
-    if kind not in DEVICE_CLASSES:
-        raise ConfigError(f"device '{spec.name}': unknown kind '{kind}' "
-                          f"(valid: {', '.join(DEVICE_CLASSES)})", key="kind")
+    room, z up. ``kind`` (a DeviceKind) overrides the registered kind named ``spec.kind``. A
+    bad kind, size or field is a ConfigError naming the device."""
+    from worlds.kinds import device_kind
+    where = At(path=f"devices/{spec.name}")
+    if kind is None:
+        try:
+            kind = device_kind(spec.kind)
+        except PluginError as exc:
+            raise ConfigError(f"devices/{spec.name}: {exc}", key="kind") from None
     size = tuple(float(v) for v in spec.size)
     if len(size) < 2 or min(size[:2]) <= 0:
-        raise ConfigError(f"device '{spec.name}': size must be (width, height) > 0 in metres, "
-                          f"got {spec.size}", key="size")
-    mechanics = coerce(MECHANICS[kind], getattr(spec, "mechanics", None),
-                       what=f"device '{spec.name}' mechanics")
-    appearance = coerce(APPEARANCE[kind], getattr(spec, "appearance", None),
-                        what=f"device '{spec.name}' appearance")
-    cls = DEVICE_CLASSES[kind]
-    return cls(client, spec.name, size[:2], mechanics, appearance, T_map_device)
+        raise where.error(f"'size' must be (width, height) > 0 in metres, got {spec.size}",
+                          "size")
+    mechanics = kind.mechanics.validate(getattr(spec, "mechanics", None),
+                                        where.inside("mechanics"))
+    appearance = kind.appearance.validate(getattr(spec, "appearance", None),
+                                          where.inside("appearance"))
+    checked = _with(spec, size=size[:2], mechanics=mechanics, appearance=appearance)
+    return kind.build(client, checked, T_map_device)
+
+
+def _with(spec: Any, **changes: Any) -> Any:
+    if dataclasses.is_dataclass(spec):
+        return dataclasses.replace(spec, **changes)
+    return types.SimpleNamespace(**{**vars(spec), **changes})

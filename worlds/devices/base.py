@@ -5,10 +5,9 @@ normal pointing into the room, z up. Builders work in that frame and place bodie
 """
 from __future__ import annotations
 
-import dataclasses
 import zlib
 from abc import ABC, abstractmethod
-from typing import Any, Mapping, Sequence
+from typing import Any, Sequence
 
 import numpy as np
 import pybullet as p
@@ -17,7 +16,7 @@ from scipy.spatial.transform import Rotation
 from homeskills.errors import ConfigError
 from worlds import meshes, textures
 
-__all__ = ["Device", "DetentSwitch", "coerce", "texture_image", "visual_box", "DevicePlacer",
+__all__ = ["Device", "DetentSwitch", "texture_image", "visual_box", "DevicePlacer",
            "set_link_dynamics"]
 
 
@@ -105,23 +104,6 @@ class DetentSwitch(Device):
 
     def light_on(self) -> bool:
         return self.state()["on"]
-
-
-def coerce(cls: type, value: Any, *, what: str) -> Any:
-    """``value`` as an instance of dataclass ``cls`` (None → defaults, mapping → fields)."""
-    if value is None:
-        return cls()
-    if isinstance(value, cls):
-        return value
-    if isinstance(value, Mapping):
-        names = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(value) - names)
-        if unknown:
-            raise ConfigError(f"{what}: unknown key(s) {', '.join(unknown)} "
-                              f"(valid: {', '.join(sorted(names))})", key=unknown[0])
-        return cls(**dict(value))
-    raise ConfigError(f"{what}: expected a mapping of {cls.__name__} fields, "
-                      f"got {type(value).__name__}")
 
 
 def texture_image(kind: str, rgb: Sequence[float], seed_text: str,

@@ -6,56 +6,29 @@ the handle). Pushing the cabinet frame moves nothing.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import pybullet as p
 
+from homeskills.schema import Values
 from worlds.devices.base import Device, DevicePlacer, visual_box
 
-__all__ = ["DrawerMechanics", "DrawerAppearance", "Drawer"]
+__all__ = ["Drawer", "FRONT", "BOX", "HANDLE"]
 
 FRONT, BOX, HANDLE = 0, 1, 2       # link indices of the drawer body
 
 
-@dataclass(frozen=True)
-class DrawerMechanics:
-    """How the drawer moves and how big its parts are (metres, kilograms, newtons)."""
-
-    travel: float = 0.30
-    mass: float = 2.0
-    friction: float = 5.0            # force the slides resist with
-    front_thickness: float = 0.02
-    handle_length: float = 0.12
-    handle_radius: float = 0.006
-    handle_standoff: float = 0.035   # front face to bar centre
-    handle_height: float = 0.0       # bar centre above the front's centre
-    cabinet_depth: float = 0.45
-    cabinet_margin: float = 0.04     # frame around the front
-    gap: float = 0.003               # between front and frame
-    initially_open: float = 0.0
-
-
-@dataclass(frozen=True)
-class DrawerAppearance:
-    """What the drawer looks like: RGB colours in [0, 1] and texture names."""
-
-    front_rgb: tuple[float, float, float] = (0.95, 0.95, 0.94)
-    front_texture: str = "paint"     # none | plastic | paint | wood | ...
-    cabinet_rgb: tuple[float, float, float] = (0.92, 0.92, 0.90)
-    cabinet_texture: str = "paint"
-    handle_rgb: tuple[float, float, float] = (0.78, 0.79, 0.81)
-    handle_metal: str = "brushed_metal"   # brushed_metal | brass (the depth sensor misses both)
-
-
 class Drawer(Device):
-    """Cabinet (static boxes) + drawer body: anchor base, front (prismatic link 0), box, handle."""
+    """Cabinet (static boxes) + drawer body: anchor base, front (prismatic link 0), box, handle.
+
+    ``mechanics`` / ``appearance``: the ``drawer`` kind's fields (:mod:`worlds.kinds.drawer`).
+    """
 
     kind = "drawer"
 
     def __init__(self, client: int, name: str, size: tuple[float, float],
-                 mechanics: DrawerMechanics, appearance: DrawerAppearance,
+                 mechanics: Values, appearance: Values,
                  T_map_device: np.ndarray):
         super().__init__(client, name)
         m, a = mechanics, appearance

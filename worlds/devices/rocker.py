@@ -7,55 +7,26 @@ paddle's edge.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 import pybullet as p
 
+from homeskills.schema import Values
 from worlds.devices.base import DetentSwitch, DevicePlacer, set_link_dynamics
 
-__all__ = ["RockerMechanics", "RockerAppearance", "RockerSwitch"]
-
-
-@dataclass(frozen=True)
-class RockerMechanics:
-    """How the paddle moves. Lengths in metres, angles in radians, torques in N·m."""
-
-    paddle_width: float = 0.033
-    paddle_height: float = 0.066
-    paddle_thickness: float = 0.010
-    paddle_mass: float = 0.02
-    paddle_inertia: float = 1e-4
-    throw: float = 0.08              # end stops at ±throw
-    detent_torque: float = 0.1
-    detent_width: float = 0.01
-    damping: float = 0.002
-    max_velocity: float = 2.0
-    bezel_depth: float = 0.007       # how far the bezel stands off the plate
-    bezel_border: float = 0.006
-    bezel_gap: float = 0.001
-    plate_thickness: float = 0.006
-    initially_on: bool = False
-
-
-@dataclass(frozen=True)
-class RockerAppearance:
-    """What the switch looks like: RGB colours in [0, 1] and a texture name for the plate."""
-
-    plate_rgb: tuple[float, float, float] = (0.95, 0.95, 0.93)
-    plate_texture: str = "plastic"
-    bezel_rgb: tuple[float, float, float] = (0.90, 0.90, 0.88)
-    paddle_rgb: tuple[float, float, float] = (0.98, 0.98, 0.97)
+__all__ = ["RockerSwitch"]
 
 
 class RockerSwitch(DetentSwitch):
-    """Plate (fixed base) + bezel (fixed link 0) + paddle (revolute link 1). Top in = on."""
+    """Plate (fixed base) + bezel (fixed link 0) + paddle (revolute link 1). Top in = on.
+
+    ``mechanics`` / ``appearance``: the ``rocker`` kind's fields (:mod:`worlds.kinds.switches`).
+    """
 
     kind = "rocker"
     joint = 1
 
     def __init__(self, client: int, name: str, size: tuple[float, float],
-                 mechanics: RockerMechanics, appearance: RockerAppearance,
+                 mechanics: Values, appearance: Values,
                  T_map_device: np.ndarray):
         super().__init__(client, name, mechanics, appearance)
         m, a = mechanics, appearance
@@ -93,7 +64,7 @@ class RockerSwitch(DetentSwitch):
         self.set_state(on=m.initially_on)
 
     @staticmethod
-    def _bezel_boxes(m: RockerMechanics) -> list[tuple[list[float], list[float]]]:
+    def _bezel_boxes(m: Values) -> list[tuple[list[float], list[float]]]:
         """(centre, half extents) of the four bezel bars, in the bezel link's frame."""
         hx = m.bezel_depth / 2
         iw = m.paddle_width / 2 + m.bezel_gap     # inner half width / height of the opening

@@ -8,52 +8,26 @@ meet the lever's root right at the axis and stall there.)
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 import pybullet as p
 
+from homeskills.schema import Values
 from worlds.devices.base import DetentSwitch, DevicePlacer, set_link_dynamics
 
-__all__ = ["ToggleMechanics", "ToggleAppearance", "ToggleSwitch"]
-
-
-@dataclass(frozen=True)
-class ToggleMechanics:
-    """How the lever moves. Lengths in metres, angles in radians, torques in N·m."""
-
-    lever_length: float = 0.018      # how far the lever sticks out of the plate
-    pivot_depth: float = 0.004       # the pivot sits this far behind the plate's face
-    lever_width: float = 0.008
-    lever_thickness: float = 0.005
-    lever_mass: float = 0.01
-    lever_inertia: float = 1e-4      # inflated so the solver converges under contact
-    throw: float = 0.45              # end stops at ±throw
-    detent_torque: float = 0.015     # peak of the bistable torque
-    detent_width: float = 0.045      # tanh width of the detent around the middle
-    damping: float = 0.002           # N·m·s/rad
-    max_velocity: float = 5.0        # rad/s
-    plate_thickness: float = 0.006   # the plate stands this far off the wall
-    initially_on: bool = False
-
-
-@dataclass(frozen=True)
-class ToggleAppearance:
-    """What the switch looks like: RGB colours in [0, 1] and a texture name for the plate."""
-
-    plate_rgb: tuple[float, float, float] = (0.93, 0.45, 0.12)
-    plate_texture: str = "plastic"   # none | plastic | paint | ornate | brushed_metal | brass
-    lever_rgb: tuple[float, float, float] = (0.96, 0.95, 0.92)
+__all__ = ["ToggleSwitch"]
 
 
 class ToggleSwitch(DetentSwitch):
-    """Plate (fixed base) + lever (revolute link 0). Lever up = on = its room light on."""
+    """Plate (fixed base) + lever (revolute link 0). Lever up = on = its room light on.
+
+    ``mechanics`` / ``appearance``: the ``toggle`` kind's fields (:mod:`worlds.kinds.switches`).
+    """
 
     kind = "toggle"
     joint = 0
 
     def __init__(self, client: int, name: str, size: tuple[float, float],
-                 mechanics: ToggleMechanics, appearance: ToggleAppearance,
+                 mechanics: Values, appearance: Values,
                  T_map_device: np.ndarray):
         super().__init__(client, name, mechanics, appearance)
         m, a = mechanics, appearance
