@@ -12,8 +12,10 @@ from typing import Any, ClassVar, Generator, Mapping, Sequence
 
 import numpy as np
 
+from skills.guard import ZoneGuard
 from skills.params import Param, validate_params
-from skills.robot import Pose2D, Robot
+from skills.robot import Robot
+from skills.zone import SafeZone
 
 __all__ = ["Outcome", "Sensed", "SafeZone", "Skill", "SkillRun", "sense"]
 
@@ -59,29 +61,6 @@ def sense(robot: Robot, *, with_image: bool = False, **values: float) -> Sensed:
                   values=dict(values))
 
 
-@dataclass(frozen=True)
-class SafeZone:
-    """A box in the map frame where the robot may act while learning (from the home file).
-
-    ``center`` and ``half_extents`` are in metres; the box is rotated by ``yaw`` about z.
-    """
-
-    center: tuple[float, float, float]
-    half_extents: tuple[float, float, float]
-    yaw: float = 0.0
-
-    def contains_map(self, point_map: np.ndarray) -> bool:
-        d = np.asarray(point_map, float)[:3] - np.asarray(self.center, float)
-        c, s = np.cos(-self.yaw), np.sin(-self.yaw)
-        local = np.array([c * d[0] - s * d[1], s * d[0] + c * d[1], d[2]])
-        return bool(np.all(np.abs(local) <= np.asarray(self.half_extents, float) + 1e-9))
-
-    def contains_base(self, point_base: np.ndarray, robot_pose: Pose2D) -> bool:
-        """Whether a base-frame point lies in the zone, for a robot believed at ``robot_pose``."""
-        p = robot_pose.matrix() @ np.append(np.asarray(point_base, float)[:3], 1.0)
-        return self.contains_map(p[:3])
-
-
 SkillRun = Generator[None, None, Outcome]
 
 
@@ -122,8 +101,11 @@ class Skill(ABC):
 
         A point out of reach or outside ``safe_zone`` is refused before any motion: the
         generator returns ``Outcome(success=False, refused=True, reason=...)`` without yielding.
-        However the run ends — returned, raised or closed early — the arm is stopped and the
-        gripper opened.
+        With a ``safe_zone``, ``run`` gets a :class:`~skills.guard.ZoneGuard` view of the robot
+        that keeps every arm motion in the zone (cut at its edge, refused, or stopped when
+        something carries the tool out); a run where the guard had to act is a failure whose
+        reason is the first thing it did. However the run ends — returned, raised or closed
+        early — the arm is stopped and the gripper opened.
         """
         point = np.asarray(point, dtype=float).reshape(3)
         if not np.all(np.isfinite(point)):
@@ -134,11 +116,15 @@ class Skill(ABC):
         if not robot.reachable(point):
             return Outcome(False, None, f"refused: target {np.round(point, 3).tolist()} (base) is "
                            f"out of the arm's reach", True)
+        guard = ZoneGuard(robot, safe_zone) if safe_zone is not None else None
         try:
-            outcome = yield from self.run(robot, point)
+            outcome = yield from self.run(robot if guard is None else guard, point)
         finally:
             robot.stop()
         if not isinstance(outcome, Outcome):
             raise TypeError(f"skill '{self.name}' returned {type(outcome).__name__}, "
                             f"expected an Outcome")
+        if guard is not None and guard.violations:
+            said = f" (the skill reported: {outcome.reason})" if outcome.reason else ""
+            return Outcome(False, outcome.next_point, f"safe zone: {guard.violations[0]}{said}")
         return outcome

@@ -33,7 +33,10 @@ def test_few_positives_are_handled():
         decision = -np.ones(10)
         decision[:n] = np.arange(1, n + 1) * 0.1
         i, reason = choose_point(points, decision)
-        assert i == n - 1 and ("too few" in reason or n == 1)
+        assert i == n - 1
+        assert reason == ("1 positive candidates at one point: taking it" if n == 1 else
+                          f"only {n} positive candidates (too few for a density estimate): "
+                          f"taking the largest decision value {n * 0.1:.3f}")
 
 
 def test_planar_positives_use_a_lower_dimensional_kde():

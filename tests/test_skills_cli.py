@@ -61,8 +61,13 @@ def test_show_unknown_name_exits_2_with_suggestion(capsys):
 
 
 def test_module_runs_as_a_program():
-    """`python -m skills list` runs against the installed metadata and exits 0."""
+    """`python -m skills list` runs against the installed metadata, exits 0 and lists the six
+    built-in skills under its header."""
     done = subprocess.run([sys.executable, "-m", "skills", "list"], capture_output=True,
                           text=True, timeout=60)
     assert done.returncode == 0, done.stderr
-    assert "NAME" in done.stdout or "no usable skills" in done.stdout
+    lines = done.stdout.splitlines()
+    assert lines[0].split()[:2] == ["NAME", "COMPLEMENT"], done.stdout
+    listed = {line.split()[0] for line in lines[1:] if line.strip()}
+    assert {"drawer.open", "drawer.close", "light_switch.up", "light_switch.down", "rocker.on",
+            "rocker.off"} <= listed, done.stdout

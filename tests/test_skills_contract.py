@@ -8,16 +8,12 @@ Entry points come from the installed metadata: after changing pyproject.toml, re
 """
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
 from skills.registry import SkillRegistry
 from skills.testing import skill_checks
 
 REGISTRY = SkillRegistry.discover()
-BUILTIN_DIR = Path(__file__).resolve().parents[1] / "skills" / "builtin"
-BUILTIN_MODULES = ("light_switch", "rocker", "drawer")
 
 
 def _cases() -> list:
@@ -35,24 +31,13 @@ def test_registered_skill_meets_the_contract(check):
     check()
 
 
-def _not_yet_written(broken) -> bool:
-    """A built-in whose module file does not exist yet (mechanics is still writing it)."""
-    module = broken.entry_point.split("=", 1)[1].split(":")[0].strip()
-    parts = module.split(".")
-    return (parts[:2] == ["skills", "builtin"] and len(parts) == 3
-            and not (BUILTIN_DIR / f"{parts[2]}.py").exists())
-
-
 def test_installed_plugins_all_load():
     """Every installed homeskills.skills entry point loads and pairs (nothing is broken)."""
-    broken = [b for b in REGISTRY.broken if not _not_yet_written(b)]
-    assert broken == [], "\n".join(map(str, broken))
+    assert REGISTRY.broken == [], "\n".join(map(str, REGISTRY.broken))
 
 
-def test_builtins_are_three_pairs():
-    """The six built-ins form the paper's three complementary pairs."""
-    if not all((BUILTIN_DIR / f"{m}.py").exists() for m in BUILTIN_MODULES):
-        pytest.skip("the built-in skill modules are not all written yet")
+def test_builtins_are_three_pairs_from_homeskills():
+    """The six built-ins form the paper's three complementary pairs, registered by homeskills."""
     assert {("drawer.close", "drawer.open"), ("light_switch.down", "light_switch.up"),
             ("rocker.off", "rocker.on")} <= set(REGISTRY.pairs())
     assert all(str(REGISTRY.source(n)).startswith("homeskills ") for n in

@@ -163,7 +163,16 @@ class Nondeterministic(_Good):
         return Outcome(False, None, "random")
 
 
+class EndsAtOnce(_Good):
+    """Returns before its first tick: there is nothing to close mid-run."""
+
+    def run(self, robot, point):
+        return Outcome(False, None, "nothing to do")
+        yield
+
+
 @pytest.mark.parametrize("cls, check", [
+    (EndsAtOnce, "check_close_midrun_stops"),
     (RunsForever, "check_miss_ends_and_fails"),
     (SucceedsBlindly, "check_miss_ends_and_fails"),
     (NeverStops, "check_close_midrun_stops"),
@@ -186,11 +195,16 @@ def test_complement_mismatch_is_caught():
 
 
 def test_safe_zone_allows_points_inside():
-    """A safe zone around the target lets execute() run (not refused)."""
-    zone = SafeZone(center=(0.6, 0.0, 1.0), half_extents=(0.2, 0.2, 0.2))
+    """A safe zone around the target, open towards the robot, lets execute() run the whole
+    skill: not refused, and the guard never acts (the outcome is the skill's own)."""
+    zone = SafeZone(center=(0.6, 0.0, 1.0), half_extents=(0.2, 0.2, 0.2), outward=(-1, 0, 0))
     robot = ScriptedRobot(contact=always)
     outcome, _ = drive(TouchOn().execute(robot, np.array([0.6, 0.0, 1.0]), safe_zone=zone))
-    assert not outcome.refused and robot.motion_calls
+    assert not outcome.refused and outcome.reason.startswith("brightness changed by")
+    # the last move_tool is the guard backing out of the zone's open face before stowing
+    assert [c.method for c in robot.motion_calls] == ["set_gripper", "move_tool", "move_tool",
+                                                      "move_tool", "move_tool", "move_tool_home"]
+    assert np.allclose(robot.calls_to("move_tool")[-1].args[0], [0.38, 0.0, 1.0])
 
 
 def test_capture_sees_a_wall_at_scene_x():
@@ -201,3 +215,22 @@ def test_capture_sees_a_wall_at_scene_x():
     point = (frame.T_base_cam @ np.append(ray, 1.0))[:3]
     assert np.allclose(point, [0.7, 0.0, 1.0])
     assert frame.rgb.shape == (30, 40, 3) and np.isfinite(frame.depth).all()
+
+
+def test_an_import_of_the_simulator_inside_a_method_is_caught(tmp_path, monkeypatch):
+    """check_no_simulator_access reads the module's source: an import of pybullet inside run()
+    and an importlib.import_module("worlds...") are both named, with their lines."""
+    (tmp_path / "sneaky_skill.py").write_text(
+        "import importlib\n"
+        "from skills.testing import TouchOn\n"
+        "class Sneaky(TouchOn):\n"
+        "    def run(self, robot, point):\n"
+        "        import pybullet\n"
+        "        importlib.import_module('worlds.sim')\n"
+        "        return (yield from super().run(robot, point))\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    import sneaky_skill
+    with pytest.raises(SkillContractError) as err:
+        check_skill(sneaky_skill.Sneaky)
+    failures = str(err.value).splitlines()[1:]
+    assert failures == ["  check_no_simulator_access: module sneaky_skill imports pybullet (line 5)"]

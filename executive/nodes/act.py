@@ -18,8 +18,11 @@ class Act(GeneratorNode):
 
     Calls ``skill.execute(robot, point, safe_zone=<the device's safe zone>)`` and stays RUNNING
     until the skill returns its Outcome (then SUCCESS: the outcome is in the context, Verify
-    judges it). Terminating the node closes the skill, which stops the arm. An exception that is
-    not a HomeskillsError is a broken plugin: FAILURE naming the plugin.
+    judges it). Terminating the node closes the skill, which stops the arm. A skill plugin that
+    raises something other than a HomeskillsError — when created or mid-motion — or returns
+    something other than an Outcome is broken: an ordinary FAILURE of this node naming the
+    plugin and the exception (the skill's ``execute`` has stopped the arm), nothing is recorded,
+    and the tree goes on (a ``force_success`` or a selector above decides what next).
     """
 
     kind = "act"
@@ -31,38 +34,54 @@ class Act(GeneratorNode):
         Param("params", dict, {}, "parameters given to the skill (its declared parameters)"),
     )
 
-    def start(self) -> Generator:
+    def initialise(self) -> None:
+        self._broken: str | None = None
+        super().initialise()
+
+    def start(self) -> Generator | None:
         device, skill_name = self.config["device"], self.config["skill"]
         state = self.context.state(device, skill_name)
         if state.point is None:
             raise HomeskillsError(f"no point selected for '{skill_name}' on '{device}'")
-        self._skill = self.handles["registry"].create(skill_name, **self.config["params"])
         state.outcome = None
+        try:
+            self._skill = self.handles["registry"].create(skill_name, **self.config["params"])
+        except HomeskillsError:
+            raise
+        except Exception as exc:        # the plugin's constructor is broken
+            self._broken = self._plugin_broke("raised", exc, "when created")
+            return None
         home = self.handles["home"]
         spec = home.devices.get(device) if home is not None else None
         zone = getattr(spec, "safe_zone", None)
         return self._skill.execute(self.robot, state.point, safe_zone=zone)
 
     def step(self) -> Status:
+        if self._broken is not None:
+            return self.fail(self._broken)
         try:
             return super().step()
         except HomeskillsError:
             raise
-        except Exception as exc:        # a plugin bug must not take the executive down
-            self._gen = None
-            registry = self.handles["registry"]
-            try:
-                source = f" from {registry.source(self.config['skill']).entry_point}"
-            except Exception:
-                source = ""
-            return self.fault(f"skill plugin '{self.config['skill']}'{source} raised "
-                              f"{type(exc).__name__}: {exc}")
+        except Exception as exc:        # a plugin bug is this node's failure, not the run's
+            self._gen = None            # the generator has ended; execute() stopped the arm
+            ticks = f"{self._ticks} tick{'' if self._ticks == 1 else 's'}"
+            return self.fail(self._plugin_broke("raised", exc, f"after {ticks}"))
+
+    def _plugin_broke(self, what: str, exc: Exception, when: str) -> str:
+        registry = self.handles["registry"]
+        try:
+            source = f" (entry point {registry.source(self.config['skill']).entry_point})"
+        except Exception:
+            source = ""
+        return (f"skill plugin '{self.config['skill']}'{source} {what} "
+                f"{type(exc).__name__}: {exc} {when}; nothing recorded")
 
     def finish(self, outcome: Any) -> Status:
         device, skill_name = self.config["device"], self.config["skill"]
         if not isinstance(outcome, Outcome):
-            return self.fault(f"skill plugin '{skill_name}' returned {type(outcome).__name__}, "
-                              f"expected an Outcome")
+            return self.fail(f"skill plugin '{skill_name}' returned {type(outcome).__name__}, "
+                             f"expected an Outcome; nothing recorded")
         state = self.context.state(device, skill_name)
         state.outcome = outcome
         state.tries += 1
