@@ -49,7 +49,7 @@ class SkillModels:
 
     def _fit(self, device: str, skill: str) -> BalancedSVM:
         record = self.store.skill_record(device, skill)
-        X, y = self.store.example_arrays(device, skill)
+        X, y = self.store.example_arrays(device, skill, usable_only=True)
         if record is not None and record.basis is not None:
             if X.shape[1] != record.basis.n_features_in_:
                 raise StoreError(f"{self.store.path}: examples of {device}/{skill} have "

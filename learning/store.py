@@ -2,153 +2,42 @@
 
 What is in it: devices (the home tour's output and per-pose convergence), skills (PCA basis,
 SVM hyperparameters, feature settings), examples (one per tried point: features, label, 3D point,
-where it came from) and runs (what was executed and how it went). The examples are the truth; a
-classifier is fitted from them by :class:`learning.models.SkillModels` and only cached there.
+where it came from, whether a classifier may learn from it), runs (every operation: tree,
+device, skill, tries, outcome, reason, time) and practice visits (where training stands). The
+examples are the truth; a classifier is fitted from them by :class:`learning.models.SkillModels`.
 
 Arrays are stored as ``.npy`` bytes and loaded with ``allow_pickle=False``, metadata as JSON, so a
 store file from elsewhere cannot run code. Every write is its own transaction, committed (and, with
-the default ``synchronous='FULL'``, synced) before the call returns.
+the default ``synchronous='FULL'``, synced) before the call returns. The newest transactions
+live in ``<store>-wal`` beside the file until SQLite copies them in: copy a store with
+:meth:`DeviceStore.backup`, never the file alone.
 """
 from __future__ import annotations
 
 import contextlib
-import io
 import json
+import os
 import sqlite3
 import time
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Iterable, Mapping, Sequence
+from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
+from learning import store_file, store_schema
 from learning.errors import StoreError
 from learning.pca import PCABasis
+from learning.store_examples import ExampleQueries
+from learning.store_records import (ORIGINS, RUN_OUTCOMES, STATUSES, DeviceRecord, Example,
+                                    RunRecord, SkillRecord, Visit, npy_bytes, npy_load)
+from learning.store_schema import APPLICATION_ID, MAGIC, MIGRATIONS
 
-__all__ = ["DeviceStore", "DeviceRecord", "SkillRecord", "Example", "RunRecord", "ORIGINS",
-           "SCHEMA_VERSION", "MAGIC", "APPLICATION_ID"]
+__all__ = ["DeviceStore", "DeviceRecord", "SkillRecord", "Example", "RunRecord", "Visit",
+           "ORIGINS", "STATUSES", "RUN_OUTCOMES", "SCHEMA_VERSION", "MAGIC", "APPLICATION_ID",
+           "MIGRATIONS"]
 
-MAGIC = "homeskills device store"
-APPLICATION_ID = 0x486F6D53                     # "HomS" in the SQLite header
-ORIGINS = ("tour", "practice", "runtime", "evaluation", "dataset", "manual")
-
-_SCHEMA_V1 = """
-CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
-CREATE TABLE devices (
-    name TEXT PRIMARY KEY, home TEXT NOT NULL, kind TEXT NOT NULL,
-    skill TEXT NOT NULL, complement TEXT NOT NULL,
-    parking_pose TEXT NOT NULL, hint TEXT NOT NULL, practice_poses TEXT NOT NULL,
-    info TEXT NOT NULL DEFAULT '{}', created REAL NOT NULL);
-CREATE TABLE pose_convergence (
-    device TEXT NOT NULL, skill TEXT NOT NULL, pose_index INTEGER NOT NULL,
-    converged INTEGER NOT NULL, stamp REAL NOT NULL,
-    PRIMARY KEY (device, skill, pose_index));
-CREATE TABLE skills (
-    device TEXT NOT NULL, skill TEXT NOT NULL,
-    hyperparams TEXT NOT NULL DEFAULT '{}', features TEXT NOT NULL DEFAULT '{}',
-    version INTEGER NOT NULL DEFAULT 0, updated REAL NOT NULL,
-    PRIMARY KEY (device, skill));
-CREATE TABLE skill_arrays (
-    device TEXT NOT NULL, skill TEXT NOT NULL, name TEXT NOT NULL, npy BLOB NOT NULL,
-    PRIMARY KEY (device, skill, name));
-CREATE TABLE examples (
-    id INTEGER PRIMARY KEY AUTOINCREMENT,
-    device TEXT NOT NULL, skill TEXT NOT NULL, features BLOB NOT NULL,
-    label INTEGER NOT NULL CHECK (label IN (0, 1)),
-    x REAL NOT NULL, y REAL NOT NULL, z REAL NOT NULL,
-    frame_id TEXT NOT NULL DEFAULT '', pose_id INTEGER, origin TEXT NOT NULL,
-    stamp REAL NOT NULL, tag TEXT NOT NULL DEFAULT '');
-CREATE INDEX examples_by_skill ON examples (device, skill, id);
-CREATE INDEX examples_by_tag ON examples (tag);
-CREATE TABLE runs (
-    id INTEGER PRIMARY KEY AUTOINCREMENT,
-    device TEXT NOT NULL, skill TEXT NOT NULL, started REAL NOT NULL,
-    outcome TEXT NOT NULL, tries INTEGER NOT NULL, reason TEXT NOT NULL DEFAULT 'null',
-    tag TEXT NOT NULL DEFAULT '');
-CREATE INDEX runs_by_skill ON runs (device, skill, id);
-"""
-
-
-def _migrate_to_v1(conn: sqlite3.Connection) -> None:
-    # statement by statement: executescript() would COMMIT the migration's transaction
-    for statement in filter(str.strip, _SCHEMA_V1.split(";")):
-        conn.execute(statement)
-    conn.execute("INSERT INTO meta (key, value) VALUES ('magic', ?), ('created', ?)",
-                 (MAGIC, repr(time.time())))
-
-
-# target version -> function migrating a store of the previous version to it (inside one
-# transaction). Add a schema change as a new entry; SCHEMA_VERSION follows.
-MIGRATIONS: dict[int, Callable[[sqlite3.Connection], None]] = {1: _migrate_to_v1}
-SCHEMA_VERSION = max(MIGRATIONS)
-
-
-@dataclass(frozen=True, eq=False)
-class Example:
-    """One labelled try: the raw feature vector of a candidate and whether the skill succeeded."""
-
-    features: np.ndarray             # (D,) raw patch features (projected by the skill's basis)
-    label: bool                      # True / 1 = success
-    point: np.ndarray                # (3,) base frame, where the skill acted
-    frame_id: str = ""
-    pose_id: int | None = None       # practice pose index, None when not practising
-    origin: str = "practice"         # one of ORIGINS
-    stamp: float = 0.0
-    tag: str = ""                    # free label, e.g. an evaluation trial; see DeviceStore.discard
-    id: int | None = None            # set when read back from the store
-
-
-@dataclass(frozen=True, eq=False)
-class DeviceRecord:
-    """A device as the home tour left it. Poses are (x, y, theta) in the map frame."""
-
-    name: str
-    home: str
-    kind: str
-    skills: tuple[str, str]                         # (B, B*)
-    parking_pose: tuple[float, float, float]
-    hint: np.ndarray                                # (3,) map frame
-    practice_poses: tuple[tuple[float, float, float], ...]
-    created: float = 0.0
-    info: Mapping[str, Any] = field(default_factory=dict)
-    converged: Mapping[str, tuple[bool, ...]] = field(default_factory=dict)  # skill -> per pose
-
-
-@dataclass(frozen=True, eq=False)
-class SkillRecord:
-    """What is stored per (device, skill) besides the examples."""
-
-    device: str
-    skill: str
-    basis: PCABasis | None
-    hyperparams: Mapping[str, Any]
-    features: Mapping[str, Any]
-    version: int
-    updated: float
-
-
-@dataclass(frozen=True, eq=False)
-class RunRecord:
-    """One execution of a skill on a device (possibly with retries)."""
-
-    device: str
-    skill: str
-    started: float
-    outcome: str                     # e.g. 'success', 'failure', 'aborted'
-    tries: int = 1
-    reason: Any = None               # JSON-able detail
-    tag: str = ""
-    id: int | None = None
-
-
-def _npy_bytes(a: np.ndarray) -> bytes:
-    buf = io.BytesIO()
-    np.save(buf, np.asarray(a), allow_pickle=False)
-    return buf.getvalue()
-
-
-def _npy_load(b: bytes) -> np.ndarray:
-    return np.load(io.BytesIO(b), allow_pickle=False)
+SCHEMA_VERSION = store_schema.schema_version()
+"""The schema version this code writes (when it was imported)."""
 
 
 def _pose_tuple(pose) -> tuple[float, float, float]:
@@ -165,8 +54,10 @@ def _is_busy(e: sqlite3.OperationalError) -> bool:
     return "locked" in text or "busy" in text
 
 
-class DeviceStore:
-    """Read and write one store file. Open with :meth:`open`; use as a context manager."""
+class DeviceStore(ExampleQueries):
+    """Read and write one store file. Open with :meth:`open`; use as a context manager.
+    The example queries (append, examples, counts, ...) are in
+    :class:`learning.store_examples.ExampleQueries`."""
 
     def __init__(self, conn: sqlite3.Connection, path: Path, read_only: bool):
         self._conn = conn
@@ -177,35 +68,38 @@ class DeviceStore:
     @classmethod
     def open(cls, path, *, read_only: bool = False, timeout_s: float = 30.0,
              synchronous: str = "FULL") -> "DeviceStore":
-        """Open the store at ``path``, creating it (or migrating an older schema) if needed.
+        """Open the store at ``path``, creating it (and its folder) or migrating an older
+        schema if needed.
 
-        A missing or empty file becomes a new store. A file that is not a homeskills store, or
-        one written by a newer schema, raises :class:`StoreError` and is left byte-identical.
-        ``read_only=True`` never writes (and needs an existing, current store).
+        Everything is checked before SQLite may write: the folder (created if missing; a file
+        in its place is an error), the contents (a file that is not a homeskills store, one
+        written by a newer schema, or a damaged one raises :class:`StoreError`), and whether the
+        file and its folder are writable. A refused file is left byte-identical with no
+        ``-wal`` / ``-shm`` beside it. ``read_only=True`` never writes (and needs an existing,
+        current store; it also reads a store in a read-only folder).
         """
         path = Path(path)
+        if synchronous.upper() not in ("FULL", "NORMAL", "EXTRA"):
+            raise StoreError(f"synchronous must be FULL, NORMAL or EXTRA; got {synchronous!r}")
         if path.is_dir():
             raise StoreError(f"{path}: is a directory, not a device store file")
-        exists = path.exists() and path.stat().st_size > 0
-        if exists:
-            cls._inspect(path)
-        elif read_only:
-            raise StoreError(f"{path}: no device store there to open read-only")
+        store_file.prepare_folder(path, create=not read_only)
+        before = store_file.existing_sidecars(path)
         try:
-            if read_only:
-                conn = sqlite3.connect(f"{path.resolve().as_uri()}?mode=ro", uri=True,
-                                       timeout=timeout_s, isolation_level=None)
-                conn.execute("PRAGMA query_only = 1")
-            else:
-                conn = sqlite3.connect(str(path), timeout=timeout_s, isolation_level=None)
-                conn.execute(f"PRAGMA busy_timeout = {int(timeout_s * 1000)}")
-                conn.execute("PRAGMA journal_mode = WAL")
-                if synchronous.upper() not in ("FULL", "NORMAL", "EXTRA"):
-                    raise StoreError(f"synchronous must be FULL, NORMAL or EXTRA; got "
-                                     f"{synchronous!r}")
-                conn.execute(f"PRAGMA synchronous = {synchronous.upper()}")
-        except sqlite3.Error as e:
-            raise StoreError(f"{path}: cannot open the device store: {e}") from e
+            exists = path.exists() and path.stat().st_size > 0
+            if exists:
+                store_file.inspect(path)
+            elif read_only:
+                raise StoreError(f"{path}: no device store there to open read-only")
+            if not read_only:
+                store_file.check_writable(path, exists)
+            conn = cls._connect(path, read_only, timeout_s, synchronous.upper())
+        except OSError as e:
+            store_file.remove_new_sidecars(path, before)
+            raise StoreError(f"{path}: cannot read the device store: {e.strerror or e}") from None
+        except StoreError:
+            store_file.remove_new_sidecars(path, before)
+            raise
         store = cls(conn, path, read_only)
         try:
             store._prepare_schema()
@@ -215,48 +109,44 @@ class DeviceStore:
         return store
 
     @staticmethod
-    def _inspect(path: Path) -> None:
-        """Raise StoreError unless ``path`` is a store this code can read; never writes to it."""
-        with open(path, "rb") as f:
-            header = f.read(16)
-        if header != b"SQLite format 3\x00":
-            raise StoreError(f"{path}: not a homeskills device store (not an SQLite database); "
-                             f"left untouched")
+    def _connect(path: Path, read_only: bool, timeout_s: float,
+                 synchronous: str) -> sqlite3.Connection:
+        conn = None
         try:
-            conn = sqlite3.connect(f"{path.resolve().as_uri()}?mode=ro", uri=True,
-                                   isolation_level=None)
-            try:
-                app_id = conn.execute("PRAGMA application_id").fetchone()[0]
-                version = conn.execute("PRAGMA user_version").fetchone()[0]
-                magic = None
-                if app_id == APPLICATION_ID:
-                    row = conn.execute("SELECT value FROM meta WHERE key = 'magic'").fetchone()
-                    magic = row[0] if row else None
-            finally:
-                conn.close()
+            if read_only:
+                # in a read-only folder SQLite cannot create -shm: read the file as it is
+                immutable = (not store_file.sidecars(path)[0].exists()
+                             and not store_file.folder_writable(path))
+                conn = sqlite3.connect(store_file.sqlite_uri(path, immutable=immutable),
+                                       uri=True, timeout=timeout_s, isolation_level=None)
+                conn.execute("PRAGMA query_only = 1")
+                conn.execute("PRAGMA user_version").fetchone()
+            else:
+                conn = sqlite3.connect(str(path), timeout=timeout_s, isolation_level=None)
+                conn.execute(f"PRAGMA busy_timeout = {int(timeout_s * 1000)}")
+                conn.execute("PRAGMA journal_mode = WAL")
+                conn.execute(f"PRAGMA synchronous = {synchronous}")
+            return conn
         except sqlite3.Error as e:
-            raise StoreError(f"{path}: not a readable homeskills device store ({e}); "
-                             f"left untouched") from e
-        if app_id != APPLICATION_ID or magic != MAGIC:
-            raise StoreError(f"{path}: an SQLite database but not a homeskills device store "
-                             f"(application id {app_id:#x}); left untouched")
-        if version > SCHEMA_VERSION:
-            raise StoreError(f"{path}: written by a newer homeskills (store schema v{version}; "
-                             f"this version reads up to v{SCHEMA_VERSION}); left untouched")
+            if conn is not None:
+                conn.close()
+            raise StoreError(f"{path}: cannot open the device store: "
+                             f"{store_file.explain(path, e)}") from None
 
     def _prepare_schema(self) -> None:
-        version = self._conn.execute("PRAGMA user_version").fetchone()[0]
+        target = store_schema.schema_version()
+        version = self._read("PRAGMA user_version")[0][0]
         if self.read_only:
-            if version != SCHEMA_VERSION:
+            if version != target:
                 raise StoreError(f"{self.path}: store schema v{version} needs migrating to "
-                                 f"v{SCHEMA_VERSION}; open it once without read_only")
+                                 f"v{target}; open it once without read_only")
             return
-        if version == SCHEMA_VERSION:
+        if version == target:
             return
 
         def migrate(conn):
             current = conn.execute("PRAGMA user_version").fetchone()[0]   # re-read under lock
-            if current > SCHEMA_VERSION:
+            if current > target:
                 raise StoreError(f"{self.path}: written by a newer homeskills (schema "
                                  f"v{current})")
             if current == 0:
@@ -264,9 +154,9 @@ class DeviceStore:
                     raise StoreError(f"{self.path}: an SQLite database but not a homeskills "
                                      f"device store")
                 conn.execute(f"PRAGMA application_id = {APPLICATION_ID}")
-            for target in range(current + 1, SCHEMA_VERSION + 1):
-                MIGRATIONS[target](conn)
-                conn.execute(f"PRAGMA user_version = {target}")
+            for version_ in range(current + 1, target + 1):
+                store_schema.MIGRATIONS[version_](conn)
+                conn.execute(f"PRAGMA user_version = {version_}")
 
         self._write(migrate)
 
@@ -281,6 +171,41 @@ class DeviceStore:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+    def backup(self, target, *, overwrite: bool = False) -> Path:
+        """Copy the whole store into one self-contained file at ``target`` with SQLite's online
+        backup: it includes what ``-wal`` holds, and other processes may go on writing. Written
+        beside ``target`` and renamed into place when complete and checked; an existing
+        ``target`` is kept unless ``overwrite``. Returns ``target``."""
+        target = Path(target)
+        if target.exists() and target.resolve() == self.path.resolve():
+            raise StoreError(f"{target}: is the store itself; back it up to another file")
+        if target.exists() and not overwrite:
+            raise StoreError(f"{target}: already exists; a backup never overwrites a file "
+                             f"unless asked to (overwrite=True)")
+        store_file.prepare_folder(target, create=True)
+        partial = target.with_name(f".{target.name}.partial-{os.getpid()}")
+        try:
+            dst = sqlite3.connect(str(partial), isolation_level=None)
+            try:
+                self._connection().backup(dst)
+                dst.execute("PRAGMA journal_mode = DELETE")     # one file, no -wal needed
+                check = dst.execute("PRAGMA quick_check(1)").fetchone()[0]
+            finally:
+                dst.close()
+            if check != "ok":
+                raise StoreError(f"{target}: the backup does not check out ({check}); "
+                                 f"nothing was written there")
+            os.replace(partial, target)
+        except sqlite3.Error as e:
+            raise StoreError(f"{target}: backup failed: {store_file.explain(target, e)}") from None
+        except OSError as e:
+            raise StoreError(f"{target}: backup failed: {e.strerror or e}") from None
+        finally:
+            for leftover in (partial, partial.with_name(partial.name + "-journal")):
+                if leftover.exists():
+                    leftover.unlink()
+        return target
 
     # ---------------------------------------------------------------- transactions
     def _write(self, fn: Callable[[sqlite3.Connection], Any], retries: int = 5) -> Any:
@@ -302,7 +227,8 @@ class DeviceStore:
                 if _is_busy(e) and attempt < retries:
                     time.sleep(0.05 * (attempt + 1))
                     continue
-                raise StoreError(f"{self.path}: write failed: {e}") from e
+                raise StoreError(f"{self.path}: write failed: "
+                                 f"{store_file.explain(self.path, e)}") from e
             except sqlite3.Error as e:
                 raise StoreError(f"{self.path}: write failed: {e}") from e
 
@@ -393,6 +319,26 @@ class DeviceStore:
         conn.execute("INSERT OR REPLACE INTO pose_convergence VALUES (?,?,?,?,?)",
                      (device, skill, pose_index, int(converged), time.time()))
 
+    # ---------------------------------------------------------------- practice visits
+    def add_visit(self, device: str, skill: str, pose_index: int) -> int:
+        """Record that a practice visit of ``device`` for ``skill`` from ``pose_index``
+        starts; returns its id. Training continues after the newest one."""
+        return self._write(lambda conn: conn.execute(
+            "INSERT INTO visits (device, skill, pose_index, started) VALUES (?,?,?,?)",
+            (device, skill, int(pose_index), time.time())).lastrowid)
+
+    def last_visit(self, device: str) -> Visit | None:
+        """The newest practice visit of ``device``, or None before the first."""
+        rows = self._read("SELECT id, device, skill, pose_index, started FROM visits "
+                          "WHERE device = ? ORDER BY id DESC LIMIT 1", (device,))
+        return Visit(*rows[0]) if rows else None
+
+    def visit_counts(self, device: str) -> dict[tuple[str, int], int]:
+        """How many practice visits each (skill, pose index) of ``device`` has had."""
+        return {(skill, pose): n for skill, pose, n in self._read(
+            "SELECT skill, pose_index, count(*) FROM visits WHERE device = ? "
+            "GROUP BY skill, pose_index", (device,))}
+
     # ---------------------------------------------------------------- skills
     def set_skill(self, device: str, skill: str, *, basis: PCABasis | None = None,
                   hyperparams: Mapping[str, Any] | None = None,
@@ -413,7 +359,7 @@ class DeviceStore:
                 conn.execute("DELETE FROM skill_arrays WHERE device = ? AND skill = ?",
                              (device, skill))
                 conn.executemany("INSERT INTO skill_arrays VALUES (?,?,?,?)",
-                                 [(device, skill, k, _npy_bytes(v)) for k, v in arrays.items()])
+                                 [(device, skill, k, npy_bytes(v)) for k, v in arrays.items()])
             conn.execute("UPDATE skills SET version = version + 1, updated = ? "
                          "WHERE device = ? AND skill = ?", (time.time(), device, skill))
 
@@ -426,123 +372,35 @@ class DeviceStore:
         if not rows:
             return None
         hyperparams, features, version, updated = rows[0]
-        arrays = {k: _npy_load(b) for k, b in self._read(
+        arrays = {k: npy_load(b) for k, b in self._read(
             "SELECT name, npy FROM skill_arrays WHERE device = ? AND skill = ?", (device, skill))}
         basis = PCABasis.from_arrays(arrays) if arrays else None
         return SkillRecord(device, skill, basis, json.loads(hyperparams), json.loads(features),
                            version, updated)
 
-    # ---------------------------------------------------------------- examples
-    def append(self, device: str, skill: str, example: Example) -> int:
-        """Add one example in its own committed transaction; returns its id."""
-        if example.origin not in ORIGINS:
-            raise StoreError(f"example origin {example.origin!r} is not one of {ORIGINS}")
-        point = np.asarray(example.point, dtype=np.float64).reshape(3)
-        if not np.all(np.isfinite(point)):
-            raise StoreError(f"example point must be finite; got {point.tolist()}")
-        if example.label not in (0, 1):
-            raise StoreError(f"example label must be 0/1 or a bool; got {example.label!r}")
-        label = int(bool(example.label))
-        row = (device, skill,
-               _npy_bytes(np.asarray(example.features, dtype=np.float32).reshape(-1)), label,
-               *point.tolist(), example.frame_id,
-               None if example.pose_id is None else int(example.pose_id), example.origin,
-               float(example.stamp), example.tag)
-        return self._write(lambda conn: conn.execute(
-            "INSERT INTO examples (device, skill, features, label, x, y, z, frame_id, pose_id, "
-            "origin, stamp, tag) VALUES (?,?,?,?,?,?,?,?,?,?,?,?)", row).lastrowid)
-
-    def examples(self, device: str, skill: str, origin: str | None = None,
-                 tag: str | None = None) -> list[Example]:
-        """The examples of (device, skill) in insertion order, optionally by origin and tag."""
-        sql = ("SELECT id, features, label, x, y, z, frame_id, pose_id, origin, stamp, tag "
-               "FROM examples WHERE device = ? AND skill = ?")
-        args: list = [device, skill]
-        if origin is not None:
-            sql += " AND origin = ?"
-            args.append(origin)
-        if tag is not None:
-            sql += " AND tag = ?"
-            args.append(tag)
-        return [Example(_npy_load(f), bool(lab), np.array([x, y, z]), fid, pid, org, st, tg, i)
-                for i, f, lab, x, y, z, fid, pid, org, st, tg in self._read(sql + " ORDER BY id",
-                                                                            args)]
-
-    def counts(self, device: str, skill: str) -> tuple[int, int]:
-        """(failures, successes) stored for (device, skill)."""
-        rows = self._read("SELECT label, count(*) FROM examples WHERE device = ? AND skill = ? "
-                          "GROUP BY label", (device, skill))
-        by_label = dict(rows)
-        return int(by_label.get(0, 0)), int(by_label.get(1, 0))
-
-    def last_success(self, device: str, skills: Iterable[str]) -> str | None:
-        """Which of ``skills`` has the newest successful example on ``device`` (None if none)."""
-        skills = list(skills)
-        if not skills:
-            return None
-        marks = ", ".join("?" * len(skills))
-        rows = self._read(f"SELECT skill FROM examples WHERE device = ? AND label = 1 AND skill "
-                          f"IN ({marks}) ORDER BY id DESC LIMIT 1", (device, *skills))
-        return rows[0][0] if rows else None
-
-    def delete_examples(self, ids: Iterable[int]) -> int:
-        """Delete examples by id; returns how many were deleted."""
-        ids = [int(i) for i in ids]
-        return self._write(lambda conn: sum(
-            conn.execute("DELETE FROM examples WHERE id = ?", (i,)).rowcount for i in ids))
-
-    def discard(self, tag: str, device: str | None = None, skill: str | None = None) -> int:
-        """Delete every example carrying ``tag`` (e.g. one evaluation trial's retry data)."""
-        if not tag:
-            raise StoreError("discard needs a non-empty tag (untagged examples are permanent)")
-        sql, args = "DELETE FROM examples WHERE tag = ?", [tag]
-        if device is not None:
-            sql, args = sql + " AND device = ?", args + [device]
-        if skill is not None:
-            sql, args = sql + " AND skill = ?", args + [skill]
-        return self._write(lambda conn: conn.execute(sql, args).rowcount)
-
-    def example_arrays(self, device: str, skill: str) -> tuple[np.ndarray, np.ndarray]:
-        """Raw features (n, D) float32 and labels (n,) int of (device, skill), in insertion
-        order, read in one snapshot (what a classifier is fitted on)."""
-        with self._snapshot():
-            rows = self._read("SELECT features, label FROM examples WHERE device = ? AND "
-                              "skill = ? ORDER BY id", (device, skill))
-        if not rows:
-            return np.zeros((0, 0), np.float32), np.zeros(0, np.int64)
-        X = np.stack([_npy_load(f) for f, _ in rows]).astype(np.float32, copy=False)
-        return X, np.array([lab for _, lab in rows], dtype=np.int64)
-
-    def state_key(self, device: str, skill: str) -> tuple:
-        """Changes whenever the examples or the skill record of (device, skill) change:
-        (count, newest id, positives, skill record version)."""
-        with self._snapshot():
-            count, max_id, n_pos = self._read(
-                "SELECT count(*), coalesce(max(id), 0), coalesce(sum(label), 0) FROM examples "
-                "WHERE device = ? AND skill = ?", (device, skill))[0]
-            version = self._read("SELECT version FROM skills WHERE device = ? AND skill = ?",
-                                 (device, skill))
-        return int(count), int(max_id), int(n_pos), int(version[0][0]) if version else -1
-
     # ---------------------------------------------------------------- runs
     def add_run(self, run: RunRecord) -> int:
-        """Record one execution; returns its id."""
+        """Record one operation; returns its id."""
         row = (run.device, run.skill, float(run.started), run.outcome, int(run.tries),
-               json.dumps(run.reason), run.tag)
+               json.dumps(run.reason), run.tag, run.tree,
+               None if run.duration is None else float(run.duration))
         return self._write(lambda conn: conn.execute(
-            "INSERT INTO runs (device, skill, started, outcome, tries, reason, tag) "
-            "VALUES (?,?,?,?,?,?,?)", row).lastrowid)
+            "INSERT INTO runs (device, skill, started, outcome, tries, reason, tag, tree, "
+            "duration) VALUES (?,?,?,?,?,?,?,?,?)", row).lastrowid)
 
     def runs(self, device: str | None = None, skill: str | None = None,
              tag: str | None = None) -> list[RunRecord]:
-        """Recorded runs in order, optionally filtered."""
-        sql, args = "SELECT * FROM runs WHERE 1 = 1", []
+        """Recorded operations in order, optionally filtered."""
+        sql = ("SELECT device, skill, started, outcome, tries, reason, tag, id, tree, duration "
+               "FROM runs WHERE 1 = 1")
+        args: list = []
         for column, value in (("device", device), ("skill", skill), ("tag", tag)):
             if value is not None:
                 sql += f" AND {column} = ?"
                 args.append(value)
-        return [RunRecord(d, s, st, out, tries, json.loads(reason), tg, i)
-                for i, d, s, st, out, tries, reason, tg in self._read(sql + " ORDER BY id", args)]
+        return [RunRecord(d, s, st, out, tries, json.loads(reason), tg, i, tree, duration)
+                for d, s, st, out, tries, reason, tg, i, tree, duration
+                in self._read(sql + " ORDER BY id", args)]
 
     def integrity_ok(self) -> bool:
         """True when SQLite's integrity check passes."""

@@ -1,12 +1,14 @@
-"""Questions a tree asks: has the learner converged, has a skill both labels, may it run now."""
+"""Questions a tree asks: has the learner converged, has a skill both labels, may it run now,
+is the robot wrong about the state of a device."""
 from __future__ import annotations
 
-import numpy as np
+import math
 
 from executive.nodes.base import ExecutiveNode, Status
 from skills.params import REQUIRED, Param
 
-__all__ = ["Converged", "Labelled", "Applicable", "AllPosesConverged", "last_success"]
+__all__ = ["Converged", "Labelled", "Applicable", "AllPosesConverged", "WrongStateSuspected",
+           "ResolveBelief", "last_success", "suspicious_streak"]
 
 
 def last_success(store, context, device: str) -> str | None:
@@ -125,3 +127,95 @@ class AllPosesConverged(ExecutiveNode):
         done = sum(sum(info.converged.get(skill, ())) for skill in info.skills)
         text = f"{done}/{total} (skill, pose) pairs converged on '{device}'"
         return self.succeed(text) if done == total else self.fail(text)
+
+
+def _complement(store, device: str, skill: str) -> str:
+    first, second = store.device(device).skills
+    return second if skill == first else first
+
+
+UNLIKELY = 0.25
+"""A failure streak is suspicious once the skill's own success rate makes it this unlikely."""
+
+
+def suspicious_streak(success_rate: float, fewest: int, most: int) -> int:
+    """How many failures in a row are suspicious for a skill that succeeds at ``success_rate``:
+    the shortest streak with probability below :data:`UNLIKELY`, within [fewest, most]."""
+    if success_rate >= 1.0:
+        return fewest
+    needed = math.ceil(math.log(UNLIKELY) / math.log(1.0 - success_rate))
+    return max(fewest, min(most, needed))
+
+
+class WrongStateSuspected(ExecutiveNode):
+    """SUCCESS when the skill's failures suggest the device is not in the state the robot
+    believes (a person flipped the switch, a crash rolled the home back): it has failed so many
+    times in a row since the robot last learned the device's state that its own success rate
+    on the device makes that unlikely (between ``streak`` and ``most`` failures; a skill that
+    rarely succeeds needs a longer streak), although it has succeeded there before. Its
+    complement should then be tried once to find out."""
+
+    kind = "wrong_state_suspected"
+    summary = "SUCCESS if the skill's recent failures in a row suggest a wrong belief."
+    parameters = (
+        Param("device", str, REQUIRED, "device name"),
+        Param("skill", str, REQUIRED, "skill that just failed"),
+        Param("streak", int, 3, "fewest failures in a row that raise the suspicion", low=1),
+        Param("most", int, 6, "failures in a row that always raise it", low=1),
+    )
+
+    def step(self) -> Status:
+        device, skill = self.config["device"], self.config["skill"]
+        if _complement(self.store, device, skill) == skill:
+            return self.fail(f"belief kept: '{skill}' is its own complement")
+        negatives, positives = self.store.counts(device, skill)
+        if positives == 0:
+            return self.fail(f"belief kept: '{skill}' has never succeeded on '{device}', so its "
+                             f"failures say nothing about the device's state")
+        needed = suspicious_streak(positives / (positives + negatives), self.config["streak"],
+                                   max(self.config["streak"], self.config["most"]))
+        streak = self.store.failure_streak(device, skill, self.store.device(device).skills)
+        if streak < needed:
+            return self.fail(f"belief kept: {streak} failure(s) of '{skill}' in a row "
+                             f"(suspicious at {needed})")
+        return self.succeed(f"suspect '{device}' is already where '{skill}' leads: {streak} "
+                            f"failures in a row since the robot last knew its state")
+
+
+class ResolveBelief(ExecutiveNode):
+    """After the complement was tried to check a suspected wrong belief about ``skill``.
+
+    The complement succeeded: the device was in the state ``skill`` produces, so the failures of
+    ``skill`` since the previous success on the device are marked ``wrong_state`` (kept, never
+    trained on) and the belief is now the complement's success — SUCCESS. The complement failed:
+    the belief was right; the check's own failures are marked ``wrong_state`` (the complement
+    could not have succeeded from that state) — FAILURE.
+    """
+
+    kind = "resolve_belief"
+    summary = "Mark the failures a wrong belief caused, after the complement was tried."
+    parameters = (
+        Param("device", str, REQUIRED, "device name"),
+        Param("skill", str, REQUIRED, "skill whose failures raised the suspicion"),
+    )
+
+    def step(self) -> Status:
+        device, skill = self.config["device"], self.config["skill"]
+        complement = _complement(self.store, device, skill)
+        probe = self.context.state(device, complement).outcome
+        if probe is None:
+            return self.fail(f"no check of '{device}' with '{complement}' ran")
+        store = self.store
+        if not probe.success:
+            marked = store.mark_wrong_state(device, complement,
+                                            after_id=store.newest_id(device, skill))
+            return self.fail(f"belief kept: '{complement}' failed too, so '{device}' was where "
+                             f"'{skill}' starts; {marked} failure(s) of the check marked "
+                             f"wrong_state")
+        newest = store.newest_success(device, (complement,))
+        before = store.newest_success(device, (skill, complement), before_id=newest[0])
+        marked = store.mark_wrong_state(device, skill, after_id=before[0] if before else 0,
+                                        before_id=newest[0])
+        return self.succeed(f"'{complement}' succeeded: '{device}' was already where '{skill}' "
+                            f"leads; {marked} failure(s) of '{skill}' marked wrong_state (kept, "
+                            f"never trained on)")

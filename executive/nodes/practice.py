@@ -50,6 +50,8 @@ class ChoosePracticePose(ExecutiveNode):
 
     The skill is the one the device's state allows (the complement of the last success) when it
     still has poses to practise, else the other one. FAILURE when every pair has converged.
+    Each choice is logged in the store as a visit, so a training that was stopped (Ctrl-C, a
+    crash) resumes after the pose it last visited rather than at pose 0.
     """
 
     kind = "choose_practice_pose"
@@ -63,8 +65,7 @@ class ChoosePracticePose(ExecutiveNode):
         last = last_success(self.store, self.context, device)
         first, second = info.skills
         order = [second, first] if last == first else [first, second]
-        previous = self.context.practice_pose.get(device)
-        start = previous[0] + 1 if previous is not None else 0
+        start = self._after_last_visit(device)
         for skill in order:
             flags = info.converged.get(skill, (False,) * n)
             open_poses = [i for i in range(n) if not flags[i]]
@@ -73,9 +74,20 @@ class ChoosePracticePose(ExecutiveNode):
             index = min(open_poses, key=lambda i: (i - start) % n)
             self.context.practice_pose[device] = (index, Pose2D(*info.practice_poses[index]))
             self.context.practice_skill[device] = skill
+            self.store.add_visit(device, skill, index)
+            visits = self.store.visit_counts(device).get((skill, index), 0)
             return self.succeed(f"practise {skill} from pose {index} "
-                                f"({len(open_poses)} of {n} open for it)")
+                                f"({len(open_poses)} of {n} open for it; visit {visits} there)")
         return self.fail(f"every practice pose of '{device}' has converged")
+
+    def _after_last_visit(self, device: str) -> int:
+        """The pose index the round-robin starts from: after this run's last choice, else after
+        the last visit the store logged (a resumed training), else 0."""
+        previous = self.context.practice_pose.get(device)
+        if previous is not None:
+            return previous[0] + 1
+        last = self.store.last_visit(device)
+        return last.pose_index + 1 if last is not None else 0
 
 
 class MarkPoseConverged(ExecutiveNode):

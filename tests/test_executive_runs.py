@@ -1,0 +1,94 @@
+"""The runs table is written: every operate — from the API or a YAML tree — leaves one record
+with tree, device, skill, tries, outcome, reason and time, however it ends; and training
+resumes where the store says it stopped."""
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from executive import api
+from executive.context import Context
+from executive.nodes import ChoosePracticePose
+from executive.runner import run_tree
+from executive.subtrees import BuildEnv, operate, tour
+from executive.testing import DEVICE, scripted_pair, stand_in_handles
+from learning import DeviceRecord
+
+ON, OFF = "scripted.on", "scripted.off"
+
+
+@pytest.fixture
+def handles(tmp_path):
+    h = stand_in_handles(tmp_path / "s.db", seed=2, skills=scripted_pair(lambda p: p[2] > 1.0))
+    yield h
+    h["store"].close()
+
+
+def _session(handles):
+    """What executive.api needs of a session, on the stand-in world."""
+    return SimpleNamespace(home=handles["home"], registry=handles["registry"],
+                           store=handles["store"], robot=handles["robot"],
+                           settings=handles["settings"], handles=lambda: dict(handles))
+
+
+def test_a_yaml_tree_writes_one_record_per_operate_naming_the_file(tmp_path, handles):
+    """run_file: each operate of the file is one run record with the file as its tree; a
+    skipped one (already done) says so with 0 tries."""
+    env = BuildEnv(handles["home"], handles["registry"])
+    run_tree(tour(env, DEVICE), context=Context(origin="tour"), **handles)
+    tree = tmp_path / "evening.yaml"
+    tree.write_text("tree:\n  sequence:\n    memory: true\n    children:\n"
+                    f"      - operate: {{device: {DEVICE}, skill: {ON}, tries: 4}}\n"
+                    f"      - operate: {{device: {DEVICE}, skill: {ON}, tries: 4}}\n")
+    result, context = api.run_file(_session(handles), tree, tag="evening")
+    first, second = handles["store"].runs(tag="evening")
+    assert first.tree == second.tree == str(tree)
+    assert (first.device, first.skill) == (DEVICE, ON)
+    assert first.outcome in ("success", "failure") and first.tries >= 1
+    assert first.tries == sum(1 for e in context.log if e["skill"] == ON)
+    if first.outcome == "success":
+        assert (second.outcome, second.tries) == ("already_done", 0)
+    assert first.started > 1e9 and first.duration >= 0 and first.reason
+
+
+def test_api_operate_records_its_run_and_reports_the_same_tries(handles):
+    """executive.api.operate: the OperateResult and the run record agree on tries and success."""
+    session = _session(handles)
+    api.tour(session, DEVICE)
+    result = api.operate(session, DEVICE, ON, tries=3, tag="trial-1")
+    (record,) = handles["store"].runs(tag="trial-1")
+    assert record.tree == "executive.api.operate"
+    assert record.tries == result.tries >= 1
+    assert record.outcome == ("success" if result.success else "failure")
+
+
+def test_a_fault_is_recorded_as_a_fault_with_its_reason(handles):
+    """Navigation failing stops the tree with a fault; the run record says fault and why."""
+    env = BuildEnv(handles["home"], handles["registry"])
+    run_tree(tour(env, DEVICE), context=Context(origin="tour"), **handles)
+    handles["robot"].nav_fails = True
+    result = run_tree(operate(env, DEVICE, ON, skip_if_done=False),
+                      context=Context(tag="f"), **handles)
+    assert result.fault
+    (record,) = handles["store"].runs(tag="f")
+    assert (record.outcome, record.tries) == ("fault", 0) and "no path to" in record.reason
+
+
+def test_a_resumed_training_continues_after_the_last_visited_pose(handles):
+    """ChoosePracticePose with a fresh context (a restarted `train`) starts after the pose the
+    store logged last, skips converged ones, and logs its own choice."""
+    store = handles["store"]
+    store.add_device(DeviceRecord(DEVICE, "stand_in_home", "toggle", (ON, OFF), (0, 0, 0),
+                                  np.zeros(3), tuple((-1.0, 0.5 * i, 0.0) for i in range(4))))
+    store.add_visit(DEVICE, ON, 1)
+    store.set_pose_converged(DEVICE, ON, 2)
+
+    def choose():
+        context = Context(origin="practice")
+        result = run_tree(ChoosePracticePose(device=DEVICE), context=context, **handles)
+        assert result.ok
+        return context.practice_pose[DEVICE][0]
+
+    assert [choose() for _ in range(3)] == [3, 0, 1]
+    assert store.last_visit(DEVICE).pose_index == 1
+    assert store.visit_counts(DEVICE) == {(ON, 1): 2, (ON, 3): 1, (ON, 0): 1}
