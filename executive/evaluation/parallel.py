@@ -2,7 +2,7 @@
 
 Each device is one task with its own SimWorld (its own pybullet DIRECT client) and its own store
 files, so tasks share nothing and any joblib backend can run them: the default process pool
-('loky'), or a cluster through ``joblib.parallel_config(backend='ray')`` / ``'dask'``.
+('loky'), a Dask cluster or a Ray runtime (:mod:`executive.evaluation.cluster`).
 """
 from __future__ import annotations
 
@@ -15,16 +15,24 @@ __all__ = ["device_jobs", "evaluate"]
 
 
 def device_jobs(homes, device: str | None = None) -> list[tuple[str, str]]:
-    """(home, device) for every tour stop of the homes (or only ``device``, in the homes that
-    have it); ConfigError when no home has it."""
+    """(home file, device) for every tour stop of the homes (or only ``device``, in the homes
+    that have it). ``homes`` are home names or paths to home files; each job carries the
+    home file's absolute path, so a worker process (or a cluster node that shares the
+    filesystem) loads the very file that was named. ConfigError when no home has ``device`` or
+    two different files share a home name (their stores and results would overwrite each
+    other's)."""
     from executive.wiring import load_home
     from homeskills.errors import ConfigError
-    jobs = []
-    for name in homes:
-        home = load_home(name)
+    jobs, files = [], {}
+    for ref in homes:
+        home = load_home(ref)
+        path = str(Path(home.path).resolve())
+        if files.setdefault(home.name, path) != path:
+            raise ConfigError(f"--world {ref}: home '{home.name}' is also the name of "
+                              f"{files[home.name]}; give each home file its own 'name'")
         for stop in home.tour:
-            if device is None or stop.device == device:
-                jobs.append((home.name, stop.device))
+            if (device is None or stop.device == device) and (path, stop.device) not in jobs:
+                jobs.append((path, stop.device))
     if not jobs:
         raise ConfigError(f"no tour of {', '.join(homes)} has a device '{device}'")
     return jobs
@@ -39,25 +47,7 @@ def evaluate(cfg: EvalConfig, out: str | Path, homes, *, device: str | None = No
     if jobs == 1 and backend is None:
         return [evaluate_device(h, d, cfg.to_dict(), str(out)) for h, d in tasks]
     from joblib import Parallel, delayed
-    _register_cluster_backend(backend)
-    return list(Parallel(n_jobs=jobs, backend=backend)(
-        delayed(evaluate_device)(h, d, cfg.to_dict(), str(out)) for h, d in tasks))
-
-
-def _register_cluster_backend(backend: str | None) -> None:
-    """Ray's joblib backend must be registered before use; Dask's needs a client (the
-    scheduler in ``$DASK_SCHEDULER_ADDRESS``, else a local cluster)."""
-    import os
-    from homeskills.errors import ConfigError
-    try:
-        if backend == "ray":
-            from ray.util.joblib import register_ray
-            register_ray()
-        elif backend == "dask":
-            from dask.distributed import Client, get_client
-            try:
-                get_client()
-            except ValueError:
-                Client(os.environ.get("DASK_SCHEDULER_ADDRESS"))
-    except ImportError as exc:
-        raise ConfigError(f"joblib backend '{backend}' needs its package: {exc}") from None
+    from executive.evaluation.cluster import joblib_backend
+    with joblib_backend(backend, jobs) as n_jobs:
+        return list(Parallel(n_jobs=n_jobs)(
+            delayed(evaluate_device)(h, d, cfg.to_dict(), str(out)) for h, d in tasks))
