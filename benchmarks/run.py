@@ -1,8 +1,10 @@
 """``python -m benchmarks.run`` (``make bench``): every benchmark, one markdown page.
 
-The world (render and skill execution times), the learning hot path against one render, and the
-evaluation's headline numbers (a small evaluation, or ``--evaluation DIR`` to summarise a full
+The world (render and skill execution times), the learning hot path against one render, the
+safety fuzz (how far the tool ever got outside a device's safe zone), and the evaluation's
+headline numbers (a small evaluation, or ``--evaluation DIR`` to summarise a full
 one). Prints the page and writes it to ``--out`` (default ``out/bench/results.md``).
+``--soak KILLS`` adds the kill -9 soak of training (:mod:`benchmarks.bench_soak`).
 """
 from __future__ import annotations
 
@@ -40,6 +42,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--evaluation", default=None, metavar="DIR",
                    help="summarise this finished evaluation instead of running a small one")
     p.add_argument("--out", default="out/bench/results.md", metavar="FILE")
+    p.add_argument("--soak", type=int, default=0, metavar="KILLS",
+                   help="also run the kill -9 soak of training with this many kills (about "
+                        "10 minutes for 24; 0: skip it)")
     args = p.parse_args(argv)
     from benchmarks import bench_evaluation, bench_learning
     sections = [f"# homeskills benchmarks — {time.strftime('%Y-%m-%d %H:%M %Z')}", "",
@@ -52,6 +57,16 @@ def main(argv: list[str] | None = None) -> int:
     sections += ["## Decision compute vs one render", "",
                  bench_learning.to_markdown(bench_learning.run(repeats=max(5, args.repeats))),
                  ""]
+    print("safety fuzz …", flush=True)
+    from benchmarks import bench_safety
+    sections += ["## Safety fuzz (the tool's true excursion outside the safe zone)", "",
+                 f"`python -m benchmarks.bench_safety --home {args.home}`", "",
+                 bench_safety.to_markdown(bench_safety.fuzz(args.home)), ""]
+    if args.soak:
+        print("kill -9 soak …", flush=True)
+        from benchmarks import bench_soak
+        sections += ["## Kill -9 soak of training", "",
+                     bench_soak.to_markdown(bench_soak.run(kills=args.soak)), ""]
     print("evaluation benchmark …", flush=True)
     if args.evaluation:
         summary = bench_evaluation.summarise_dir(args.evaluation)

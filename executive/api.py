@@ -19,6 +19,7 @@ from typing import Callable
 
 from executive.context import Context
 from executive.loader import load_tree
+from executive.nodes.runlog import name_tree
 from executive.runner import RunResult, run_tree
 from executive.subtrees import BuildEnv, operate as operate_tree, tour as tour_tree
 from executive.subtrees import training as training_tree
@@ -51,6 +52,8 @@ class DeviceProgress:
     device: str
     labels: dict[str, tuple[int, int]] = field(default_factory=dict)  # skill -> (neg, pos)
     converged: dict[str, tuple[bool, ...]] = field(default_factory=dict)
+    visits: int = 0                   # practice visits so far, over every training run
+    wrong_state: dict[str, int] = field(default_factory=dict)  # skill -> failures kept out
 
     @property
     def poses_done(self) -> int:
@@ -104,9 +107,12 @@ def tour_devices(session, device: str | None = None) -> list[str]:
 
 def progress(session, device: str) -> DeviceProgress:
     """What the store holds for ``device`` now."""
-    info = session.store.device(device)
-    return DeviceProgress(device, {s: session.store.counts(device, s) for s in info.skills},
-                          dict(info.converged))
+    store = session.store
+    info = store.device(device)
+    balance = {s: store.label_balance(device, s) for s in info.skills}
+    return DeviceProgress(device, {s: (b["negative"], b["positive"]) for s, b in balance.items()},
+                          dict(info.converged), sum(store.visit_counts(device).values()),
+                          {s: b["wrong_state"] for s, b in balance.items()})
 
 
 def tour(session, device: str | None = None, *, max_attempts: int = 100,
@@ -177,23 +183,27 @@ def operate(session, device: str, skill: str, *, tries: int = 3, strategy: str =
 
     ``skip_if_done`` (the YAML ``operate`` node's default) does nothing when the robot believes
     the device is already in the skill's end state; off here, because an evaluation trial sets
-    the device's state itself. ``tries`` is 0 for a skipped operation."""
+    the device's state itself. ``tries`` (the skill's executions) is 0 for a skipped operation.
+    The operation is logged in the store's runs table (``session.store.runs()``)."""
     if skill not in session.registry:
         session.registry.get(skill)           # raises PluginError naming what exists
     context = Context(origin="runtime", tag=tag)
-    root = operate_tree(BuildEnv(session.home, session.registry), device, skill, tries=tries,
-                        strategy=strategy, skip_if_done=skip_if_done)
+    root = name_tree(operate_tree(BuildEnv(session.home, session.registry), device, skill,
+                                  tries=tries, strategy=strategy, skip_if_done=skip_if_done),
+                     "executive.api.operate")
     result = _run(session, root, context, trace)
     _check(result, f"operating '{device}'")
     state = context.state(device, skill)
     reason = state.outcome.reason if state.outcome is not None else result.message
-    return OperateResult(device, skill, result.ok, state.tries, reason, result)
+    tries_made = sum(1 for e in context.log if (e["device"], e["skill"]) == (device, skill))
+    return OperateResult(device, skill, result.ok, tries_made, reason, result)
 
 
 def run_file(session, path: str | Path, *, tag: str = "",
              trace: str | Path | Tracer | None = None) -> tuple[RunResult, Context]:
-    """Validate and run a YAML task tree; outcomes are stored with origin 'runtime'."""
-    root = load_tree(path, home=session.home, registry=session.registry)
+    """Validate and run a YAML task tree; outcomes are stored with origin 'runtime', and each
+    ``operate`` in it writes a run record naming the file."""
+    root = name_tree(load_tree(path, home=session.home, registry=session.registry), str(path))
     context = Context(origin="runtime", tag=tag)
     result = _run(session, root, context, trace)
     return result, context

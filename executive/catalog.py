@@ -1,23 +1,28 @@
 """Every node type a YAML task tree may use, with its declared parameters.
 
-Four categories: leaf behaviours (``executive.nodes``), the paper's subtrees
-(``executive.subtrees``), composites (sequence / selector / parallel) and decorators
-(retry / repeat / timeout / inverter). The loader validates against these declarations and
-``python -m executive.docs`` writes the reference from them.
+Four categories: leaf behaviours and the paper's subtrees — both registered in the entry-point
+group ``homeskills.nodes``, homeskills' own exactly like a third party's
+(:mod:`executive.noderegistry`) — and the structure every tree is made of: composites
+(sequence / selector / parallel) and decorators (retry / repeat / timeout / inverter /
+force_success). The loader validates against these declarations, ``python -m executive.docs``
+writes the reference from them and :mod:`executive.interop` exports them as a Groot2 palette.
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Any, Callable, Sequence
 
 import py_trees
 from py_trees.common import ParallelPolicy
 
-from executive.nodes import LEAF_NODES
-from executive.subtrees import SUBTREES, BuildEnv
+from executive.noderegistry import NodeRegistry, summary_of
+from executive.pacing import RobotTimeout
+from executive.subtrees import BuildEnv, Subtree
 from skills.params import REQUIRED, Param
 
-__all__ = ["NodeType", "CATALOG", "NAME_PARAM"]
+__all__ = ["NodeType", "NAME_PARAM", "STRUCTURE", "node_catalog", "node_type_of",
+           "installed_nodes"]
 
 NAME_PARAM = Param("name", str, "", "name shown in renders and traces (default: derived)")
 """Every node accepts ``name``."""
@@ -32,6 +37,8 @@ class NodeType:
     summary: str
     parameters: Sequence[Param]   # without 'name', 'children', 'child'
     build: Callable[..., py_trees.behaviour.Behaviour]   # (env, name, config, children)
+    source: str = "homeskills"    # the distribution that registered it
+    plugin: Any = None            # the registered class or Subtree (None: structure)
 
     @property
     def takes_children(self) -> bool:
@@ -42,19 +49,32 @@ class NodeType:
         return self.category == "decorator"
 
 
-def _leaf(cls) -> NodeType:
+def _leaf(cls, source: str) -> NodeType:
+    from executive.nodes.base import ExecutiveNode
+    derives_name = issubclass(cls, ExecutiveNode)
+
+    unset = {p.name for p in getattr(cls, "parameters", ()) if p.default is None}
+
     def build(env: BuildEnv, name: str, config: dict, children: list) -> Any:
-        return cls(name=name or None, **config)
-    return NodeType(cls.kind, "leaf", cls.summary, tuple(cls.parameters), build)
+        # a parameter whose default None means "not given" is left out, not passed as None
+        given = {k: v for k, v in config.items() if not (v is None and k in unset)}
+        return cls(name=name or (None if derives_name else cls.kind), **given)
+    return NodeType(cls.kind, "leaf", summary_of(cls), tuple(getattr(cls, "parameters", ())),
+                    build, source, cls)
 
 
-def _subtree(sub) -> NodeType:
+def _subtree(sub: Subtree, source: str) -> NodeType:
     def build(env: BuildEnv, name: str, config: dict, children: list) -> Any:
         node = sub.build(env, **config)
         if name:
             node.name = name
         return node
-    return NodeType(sub.kind, "subtree", sub.summary, tuple(sub.parameters), build)
+    return NodeType(sub.kind, "subtree", sub.summary, tuple(sub.parameters), build, source, sub)
+
+
+def node_type_of(plugin: Any, source: str = "homeskills") -> NodeType:
+    """The NodeType of a registered node plugin (a behaviour class or a Subtree)."""
+    return _subtree(plugin, source) if isinstance(plugin, Subtree) else _leaf(plugin, source)
 
 
 _MEMORY = Param("memory", bool, REQUIRED, "true: a child that finished is not ticked again "
@@ -89,8 +109,8 @@ def _repeat(env, name, config, children):
 
 
 def _timeout(env, name, config, children):
-    return py_trees.decorators.Timeout(name or f"timeout {config['seconds']:g}s", children[0],
-                                       duration=config["seconds"])
+    return RobotTimeout(name or f"timeout {config['seconds']:g}s", children[0],
+                        duration=config["seconds"])
 
 
 def _inverter(env, name, config, children):
@@ -114,12 +134,35 @@ _STRUCTURE = (
     NodeType("repeat", "decorator", "Run the child `times` times in a row (FAILURE stops it).",
              (Param("times", int, REQUIRED, "successes needed (-1: forever)", low=-1,
                     high=1000000),), _repeat),
-    NodeType("timeout", "decorator", "FAILURE when the child runs longer than `seconds` (wall "
-             "clock).", (Param("seconds", float, REQUIRED, "time limit", low=0.0),), _timeout),
+    NodeType("timeout", "decorator", "FAILURE when the child runs longer than `seconds` of "
+             "robot time (simulated time in the simulator).",
+             (Param("seconds", float, REQUIRED, "time limit", low=0.0),), _timeout),
     NodeType("inverter", "decorator", "Swap the child's SUCCESS and FAILURE.", (), _inverter),
     NodeType("force_success", "decorator", "SUCCESS when the child fails too (the step was "
              "tried; the tree goes on).", (), _force_success),
 )
 
-CATALOG: dict[str, NodeType] = {t.kind: t for t in (
-    *_STRUCTURE, *(_subtree(s) for s in SUBTREES.values()), *(_leaf(c) for c in LEAF_NODES))}
+STRUCTURE: dict[str, NodeType] = {t.kind: t for t in _STRUCTURE}
+"""The composites and decorators: part of the tree language, not plugins."""
+
+
+@functools.lru_cache(maxsize=1)
+def _installed() -> NodeRegistry:
+    return NodeRegistry.discover()
+
+
+def node_catalog(nodes: NodeRegistry | None = None) -> dict[str, NodeType]:
+    """Every node type a tree may use: the structure, then the registered nodes (``nodes``, or
+    those installed in ``homeskills.nodes``), by YAML name. A plugin may not take a structural
+    name."""
+    registry = nodes if nodes is not None else _installed()
+    catalog = dict(STRUCTURE)
+    for kind, plugin in registry.items():
+        if kind not in catalog:
+            catalog[kind] = node_type_of(plugin, registry.source(kind).distribution)
+    return catalog
+
+
+def installed_nodes() -> NodeRegistry:
+    """The node registry of this installation (discovered once per process)."""
+    return _installed()

@@ -27,7 +27,8 @@ DEMO_ARGS = ["--image-size", "320x240", "--candidates", "600", "--runtime-candid
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m executive.demo", description=__doc__.split(
         "\n\n")[1].replace("\n", " "))
-    p.add_argument("--world", default="aware_home", help="home (default aware_home)")
+    p.add_argument("--world", default="aware_home",
+                   help="home name or path to a home file (default aware_home)")
     p.add_argument("--out", default="out/demo", metavar="DIR",
                    help="report folder; its stores/ and results/ are replaced (default "
                         "./out/demo)")
@@ -43,9 +44,33 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.perf_counter()
     code = evaluate(["--world", args.world, "--out", str(out), "--jobs", str(args.jobs),
                      "--seed", str(args.seed), *DEMO_ARGS])
+    if code == 0:
+        _record(args.world, out, args.seed)
     print(f"demo wall time: {time.perf_counter() - t0:.0f} s; stores: "
           f"{(out / 'stores').resolve()}")
     return code
+
+
+def _record(world: str, out: Path, seed: int) -> None:
+    """One more operation of the first toured device with the trained store, recorded for the
+    Rerun viewer (with the 'viz' extra) and traced."""
+    from executive.recording import contents, rerun_available
+    from executive.wiring import load_home
+    if not rerun_available():
+        print("no recording: the Rerun SDK is not installed (pip install 'homeskills[viz]')")
+        return
+    home = load_home(world)
+    device = home.tour[0].device
+    store = out / "stores" / f"{home.name}__{device}.sqlite"
+    if not store.exists():
+        print(f"no recording: {store} is missing")
+        return
+    from executive.showcase import record_operation
+    rrd, trace, line = record_operation(world, store, device, out, seed=seed,
+                                        image_size=(320, 240), candidates=300)
+    entities = contents(rrd)
+    print(f"recording: {rrd.resolve()} ({len(entities)} entities; open it with 'rerun {rrd}'), "
+          f"trace: {trace.resolve()} — {line}")
 
 
 if __name__ == "__main__":

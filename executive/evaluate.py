@@ -13,7 +13,7 @@ import sys
 import time
 from pathlib import Path
 
-from executive.cli import guard, image_size
+from executive.cli import add_robot_options, check_ground_truth, guard, image_size
 
 __all__ = ["main", "build_parser", "config_from_args"]
 
@@ -25,8 +25,8 @@ def build_parser():
     p = argparse.ArgumentParser(prog="python -m executive.evaluate",
                                 description=__doc__.split("\n\n")[1].replace("\n", " "))
     p.add_argument("--world", action="append", default=None, metavar="HOME",
-                   help="home name or file; repeat for several (default: hrl_lab and "
-                        "aware_home)")
+                   help="home name (in worlds/homes/) or path to a home file; repeat for "
+                        "several (default: hrl_lab and aware_home)")
     p.add_argument("--device", default=None, help="only this device")
     p.add_argument("--out", "--store", dest="out", default=None, metavar="DIR",
                    help="report folder; the stores go in DIR/stores (default: "
@@ -52,7 +52,14 @@ def build_parser():
     p.add_argument("--no-pictures", action="store_true", help="skip overlays and plots")
     p.add_argument("--jobs", type=int, default=1, help="devices evaluated in parallel")
     p.add_argument("--backend", default=None,
-                   help="joblib backend (default loky processes; 'ray' or 'dask' on a cluster)")
+                   help="where the devices run: loky (default, local processes), dask (the "
+                        "scheduler in $DASK_SCHEDULER_ADDRESS, else a local cluster of --jobs "
+                        "workers) or ray ($RAY_ADDRESS, else a local runtime); dask and ray "
+                        "need pip install 'homeskills[cluster]'")
+    p.add_argument("--seeds", default=None, metavar="A..B|S,S,...",
+                   help="run the evaluation once per seed (OUT/seed-S) and aggregate medians "
+                        "and spreads across seeds in OUT/sweep.md (replaces --seed)")
+    add_robot_options(p)
     return p
 
 
@@ -88,11 +95,26 @@ def main(argv: list[str] | None = None) -> int:
     from executive.evaluation import evaluate, write_report
     from executive.evaluation.report import five_lines
     from executive.evaluation.tables import summarise
+    from executive.evaluation.cluster import check_backend
+    from executive.evaluation.sweep import parse_seeds
+    from homeskills.errors import ConfigError
+    check_ground_truth(args.robot, "the evaluation")
+    if args.robot != "sim":
+        raise ConfigError(f"the evaluation runs on the simulated home (--robot sim); robot "
+                          f"'{args.robot}' is not wired into it")
+    if args.robot_config:
+        from executive.robots import RobotRegistry, load_robot_config
+        load_robot_config(args.robot_config, RobotRegistry.discover().get(args.robot))
+    check_backend(args.backend)
+    if args.seeds is not None:
+        parse_seeds(args.seeds)               # a mistake is reported before anything runs
     cfg = config_from_args(args)
     homes = tuple(args.world or DEFAULT_HOMES)
     out = Path(args.out or f"out/evaluation-{time.strftime('%Y%m%d-%H%M%S')}")
     command = "python -m executive.evaluate " + " ".join(
         shlex.quote(a) for a in (sys.argv[1:] if argv is None else argv))
+    if args.seeds is not None:
+        return _sweep(args, cfg, homes, out, command)
     t0 = time.perf_counter()
     results = evaluate(cfg, out, homes, device=args.device, jobs=args.jobs,
                        backend=args.backend)
@@ -102,6 +124,34 @@ def main(argv: list[str] | None = None) -> int:
     for line in five_lines(summarise(results)):
         print(line)
     print(f"report: {report.resolve()}  ({wall:.0f} s)")
+    return 0
+
+
+def _sweep(args, cfg, homes, out: Path, command: str) -> int:
+    """The evaluation once per seed of ``--seeds``, then the across-seed table."""
+    from executive.evaluation import evaluate, write_report
+    from executive.evaluation.sweep import (across_seeds_table, aggregate, parse_seeds,
+                                            seed_row, write_sweep)
+    from executive.evaluation.tables import summarise
+    seeds = parse_seeds(args.seeds)
+    rows = []
+    t0 = time.perf_counter()
+    for k, seed in enumerate(seeds, start=1):
+        print(f"=== seed {seed} ({k}/{len(seeds)}) ===", flush=True)
+        cfg.seed = seed
+        t = time.perf_counter()
+        folder = out / f"seed-{seed}"
+        results = evaluate(cfg, folder, homes, device=args.device, jobs=args.jobs,
+                           backend=args.backend)
+        write_report(folder, results, command=f"{command}  # seed {seed}",
+                     wall_s=time.perf_counter() - t)
+        rows.append(seed_row(seed, summarise(results)))
+        write_sweep(out, rows, command=command)       # the table so far survives a Ctrl-C
+    path = write_sweep(out, rows, command=command)
+    print()
+    for line in across_seeds_table(aggregate(rows)):
+        print(line)
+    print(f"sweep: {path.resolve()}  ({time.perf_counter() - t0:.0f} s, {len(seeds)} seeds)")
     return 0
 
 

@@ -24,8 +24,9 @@ from typing import Any
 
 import py_trees
 
-from executive.catalog import CATALOG, NAME_PARAM, NodeType
-from executive.subtrees import SUBTREES, BuildEnv
+from executive.catalog import NAME_PARAM, NodeType, installed_nodes, node_catalog
+from executive.subtrees import BuildEnv
+from executive.treelimits import MAX_INCLUDE_DEPTH, check_tree_file
 from homeskills.errors import ConfigError, HomeskillsError
 from skills.params import did_you_mean, validate_params
 from skills.yamlsource import LocatedDict, LocatedList, load_located
@@ -60,8 +61,10 @@ def resolve_tree(name: str | Path) -> Path:
 
 
 class _Parser:
-    def __init__(self, env: BuildEnv):
+    def __init__(self, env: BuildEnv, nodes: Any = None):
         self.env = env
+        self.nodes = nodes if nodes is not None else installed_nodes()
+        self.catalog = node_catalog(self.nodes)
 
     def error(self, message: str, file: str, where: Any, node_path: str,
               key: str | None = None) -> ConfigError:
@@ -76,6 +79,7 @@ class _Parser:
 
     # --- files --------------------------------------------------------------------------------
     def parse_file(self, path: Path, stack: tuple[Path, ...], node_path: str) -> NodeSpec:
+        check_tree_file(path)
         data = load_located(path)
         file = str(path)
         if data is None:
@@ -103,7 +107,7 @@ class _Parser:
             parent.item_lines[key] if isinstance(parent, LocatedList) else (None, None)
         if isinstance(raw, str):
             raise self.error(f"a node must be a mapping like '{raw}: {{...}}', got the string "
-                             f"'{raw}'{did_you_mean(raw, CATALOG)}", file, where, node_path)
+                             f"'{raw}'{did_you_mean(raw, self.catalog)}", file, where, node_path)
         if not isinstance(raw, LocatedDict) or len(raw) != 1:
             found = (f"a mapping with {len(raw)} keys ({', '.join(map(str, raw))})"
                      if isinstance(raw, dict) else _type_name(raw))
@@ -114,17 +118,22 @@ class _Parser:
         here = f"{node_path}/{kind}"
         if kind == "include":
             return self.parse_include(value, file, raw, stack, node_path)
-        if kind not in CATALOG:
-            raise self.error(f"'{kind}' is not a registered node{did_you_mean(str(kind), CATALOG)}",
-                             file, raw, here, kind)
-        node_type = CATALOG[kind]
+        if kind not in self.catalog:
+            if self.nodes.is_broken(kind):
+                try:
+                    self.nodes.get(kind)
+                except HomeskillsError as exc:
+                    raise self.error(str(exc), file, raw, here, kind) from None
+            raise self.error(f"'{kind}' is not a registered node"
+                             f"{did_you_mean(str(kind), self.catalog)}", file, raw, here, kind)
+        node_type = self.catalog[kind]
         if value is None:
             value = LocatedDict()
             value.line, value.column = raw.where(kind)
             value.key_lines = {}
         if not isinstance(value, LocatedDict):
             raise self.error(f"the parameters of '{kind}' must be a mapping, got "
-                             f"{_type_name(value)} {value!r}", file, raw, here, kind)
+                             f"{_type_name(value)} {_plain(value)!r}", file, raw, here, kind)
         return self.parse_typed(node_type, value, file, stack, here, raw.where(kind))
 
     def parse_typed(self, node_type: NodeType, value: LocatedDict, file: str,
@@ -142,6 +151,7 @@ class _Parser:
             if key in ("children", "child"):
                 raise self.error(f"node '{node_type.kind}' takes no '{key}'", file, value, here,
                                  key)
+        given = {key: _plain(v) for key, v in given.items()}
         try:
             config = validate_params(declared, given, owner=f"node '{node_type.kind}'")
         except ConfigError as exc:
@@ -151,6 +161,11 @@ class _Parser:
             if exc.key is not None and exc.key not in {p.name for p in declared}:
                 message = (f"parameter '{exc.key}' is not known to node '{node_type.kind}'"
                            f"{did_you_mean(exc.key, valid)} (valid: {', '.join(valid)})")
+            if exc.key == "skill" and isinstance(given.get("skill"), dict) and \
+                    "params" in {p.name for p in declared}:
+                message = (f"'skill' of node '{node_type.kind}' is the skill's name; its "
+                           f"parameters go in 'params:' beside it, e.g. skill: "
+                           f"{given['skill'].get('name', 'NAME')}, params: {{...}}")
             if exc.key in value:
                 raise self.error(message, file, value, here, exc.key) from None
             raise self.error(message, file, key_at, here) from None
@@ -191,6 +206,9 @@ class _Parser:
         if not target.exists():
             raise self.error(f"included file '{value}' not found (looked for {target})", file,
                              raw, here, "include")
+        if len(stack) > MAX_INCLUDE_DEPTH:
+            raise self.error(f"includes nested more than {MAX_INCLUDE_DEPTH} files deep", file,
+                             raw, here, "include")
         return self.parse_file(target, (*stack, target), here)
 
     # --- names the home and the registry know ------------------------------------------------
@@ -202,7 +220,7 @@ class _Parser:
             raise self.error(f"unknown device '{device}'{did_you_mean(device, home.devices)} "
                              f"(devices of home '{home.name}': {', '.join(sorted(home.devices))})",
                              file, value, here, "device")
-        needs_pair = node_type.kind in SUBTREES and "skill" not in config
+        needs_pair = node_type.category == "subtree" and "skill" not in config
         if needs_pair and device and home is not None:
             try:
                 self.env.pair(device)
@@ -212,6 +230,11 @@ class _Parser:
         if not skill:
             return
         if registry is not None and skill not in registry:
+            if getattr(registry, "is_broken", lambda name: False)(skill):
+                try:
+                    registry.get(skill)
+                except HomeskillsError as exc:     # "skill 'x' is installed but broken: ..."
+                    raise self.error(str(exc), file, value, here, "skill") from None
             raise self.error(f"unknown skill '{skill}'{did_you_mean(skill, registry.names())} "
                              f"(registered: {', '.join(registry.names())})", file, value, here,
                              "skill")
@@ -226,6 +249,16 @@ class _Parser:
                 registry.create(skill, **config["params"])
             except HomeskillsError as exc:
                 raise self.error(str(exc), file, value, here, "params") from None
+
+
+def _plain(value: Any) -> Any:
+    """``value`` with the loader's located containers turned into plain dicts and lists, so
+    that messages and node configurations never show the loader's own types."""
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_plain(v) for v in value]
+    return value
 
 
 def _type_name(value: Any) -> str:
@@ -244,25 +277,30 @@ def usable_skills(home: Any, device: str) -> tuple[str, ...]:
     return ()
 
 
-def parse_tree(path: str | Path, *, home: Any = None, registry: Any = None) -> NodeSpec:
-    """Validate a tree file completely (and the files it includes); return its spec."""
+def parse_tree(path: str | Path, *, home: Any = None, registry: Any = None,
+               nodes: Any = None) -> NodeSpec:
+    """Validate a tree file completely (and the files it includes); return its spec.
+
+    ``registry`` is the skill registry, ``nodes`` the node registry (default: the installed
+    ``homeskills.nodes``)."""
     path = Path(path).resolve() if Path(path).exists() else Path(path)
-    return _Parser(BuildEnv(home, registry)).parse_file(path, (path,), "root")
+    return _Parser(BuildEnv(home, registry), nodes).parse_file(path, (path,), "root")
 
 
-def build_tree(spec: NodeSpec, *, home: Any = None,
-               registry: Any = None) -> py_trees.behaviour.Behaviour:
+def build_tree(spec: NodeSpec, *, home: Any = None, registry: Any = None,
+               nodes: Any = None) -> py_trees.behaviour.Behaviour:
     """Build the py_trees tree of a validated spec."""
     env = BuildEnv(home, registry)
+    catalog = node_catalog(nodes)
 
     def build(node: NodeSpec):
         children = [build(c) for c in node.children]
-        return CATALOG[node.kind].build(env, node.name, dict(node.config), children)
+        return catalog[node.kind].build(env, node.name, dict(node.config), children)
     return build(spec)
 
 
-def load_tree(path: str | Path, *, home: Any = None,
-              registry: Any = None) -> py_trees.behaviour.Behaviour:
+def load_tree(path: str | Path, *, home: Any = None, registry: Any = None,
+              nodes: Any = None) -> py_trees.behaviour.Behaviour:
     """Validate, then build: the root behaviour of the tree in ``path``."""
-    return build_tree(parse_tree(path, home=home, registry=registry), home=home,
-                      registry=registry)
+    return build_tree(parse_tree(path, home=home, registry=registry, nodes=nodes), home=home,
+                      registry=registry, nodes=nodes)

@@ -1,63 +1,37 @@
-"""Drawing a tree: indented text, or graphviz ``dot`` source (PNG/SVG when ``dot`` exists)."""
+"""Drawing a tree with py_trees' own display: text in its standard notation, and graphviz
+(``py_trees.display.dot_tree``) for DOT, PNG and SVG."""
 from __future__ import annotations
 
 import shutil
-import subprocess
 from pathlib import Path
 
 import py_trees
 
-__all__ = ["text", "dot_source", "write_image"]
+__all__ = ["text", "dot_source", "write_image", "IMAGE_FORMATS"]
 
-_MARK = {"Sequence": "[->]", "Selector": "[?]", "Parallel": "[=]"}
-
-
-def _mark(node) -> str:
-    for base, mark in _MARK.items():
-        if isinstance(node, getattr(py_trees.composites, base)):
-            return mark
-    if isinstance(node, py_trees.decorators.Decorator):
-        return "[^]"
-    return "-"
+IMAGE_FORMATS = ("png", "svg")
 
 
-def text(root) -> str:
-    """The tree as indented lines: composites marked [->] sequence, [?] selector, [=] parallel,
-    [^] decorator; leaves with '-'."""
-    lines = []
-
-    def walk(node, depth):
-        lines.append(f"{'    ' * depth}{_mark(node)} {node.name}")
-        for child in node.children:
-            walk(child, depth + 1)
-    walk(root, 0)
-    return "\n".join(lines)
+def text(root: py_trees.behaviour.Behaviour, *, ascii_only: bool = False,
+         show_status: bool = False) -> str:
+    """The tree as py_trees draws it: ``[-]`` sequence, ``[o]`` selector, ``/_/`` parallel,
+    ``-^-`` decorator, ``-->`` leaf (unicode; ``ascii_only`` for plain terminals); with
+    ``show_status`` every node's status and feedback message too."""
+    draw = py_trees.display.ascii_tree if ascii_only else py_trees.display.unicode_tree
+    return draw(root, show_status=show_status).rstrip("\n")
 
 
-def dot_source(root) -> str:
-    """Graphviz source of the tree."""
-    out = ["digraph tree {", '  node [fontname="Helvetica", fontsize=10];']
-    ids = {}
-
-    def walk(node):
-        ids[id(node)] = f"n{len(ids)}"
-        shape = "box" if node.children else "ellipse"
-        label = f"{_mark(node)} {node.name}".replace('"', "'")
-        out.append(f'  {ids[id(node)]} [label="{label}", shape={shape}];')
-        for child in node.children:
-            walk(child)
-            out.append(f"  {ids[id(node)]} -> {ids[id(child)]};")
-    walk(root)
-    out.append("}")
-    return "\n".join(out)
+def dot_source(root: py_trees.behaviour.Behaviour) -> str:
+    """Graphviz source of the tree (py_trees' shapes and colours)."""
+    return py_trees.display.dot_tree(root).to_string()
 
 
-def write_image(root, path: Path) -> bool:
-    """Write PNG/SVG (by suffix) with graphviz; False when ``dot`` is not installed."""
-    dot = shutil.which("dot")
-    if dot is None:
+def write_image(root: py_trees.behaviour.Behaviour, path: Path) -> bool:
+    """Write PNG or SVG (by suffix) with graphviz; False when its ``dot`` program is missing."""
+    if shutil.which("dot") is None:
         return False
-    fmt = path.suffix.lstrip(".") or "png"
-    subprocess.run([dot, f"-T{fmt}", "-o", str(path)], input=dot_source(root), text=True,
-                   check=True)
+    fmt = path.suffix.lstrip(".").lower() or "png"
+    if fmt not in IMAGE_FORMATS:
+        raise ValueError(f"image format must be one of {', '.join(IMAGE_FORMATS)}, got '{fmt}'")
+    py_trees.display.dot_tree(root).write(str(path), format=fmt)
     return True

@@ -11,17 +11,20 @@ from typing import Any, Callable, Sequence
 
 import py_trees
 from py_trees.composites import Selector, Sequence as Seq
-from py_trees.decorators import Inverter, Repeat, Retry
+from py_trees.decorators import FailureIsSuccess, Inverter, Repeat, Retry
 
 from executive.nodes import (Act, AllPosesConverged, AlreadyDone, Applicable, ChoosePracticePose,
                              Converged, Labelled, MarkPoseConverged, NavToDevice, NavToPose, Perceive,
                              Practising, Record, RegisterDevice, SelectPoint, Verify)
+from executive.nodes.conditions import ResolveBelief, WrongStateSuspected
+from executive.nodes.runlog import LogRun
 from executive.nodes.select import STRATEGIES
 from homeskills.errors import ConfigError
 from skills.params import REQUIRED, Param, did_you_mean
 
 __all__ = ["BuildEnv", "Subtree", "SUBTREES", "attempt", "retry_after_failure",
-           "complementary_swap", "label_loop", "practice_visit", "training", "tour", "operate"]
+           "check_belief", "retry_with_belief_check", "complementary_swap", "label_loop",
+           "practice_visit", "training", "tour", "operate"]
 
 
 @dataclass
@@ -51,21 +54,63 @@ def _ok(name: str) -> py_trees.behaviour.Behaviour:
 
 
 def attempt(device: str, skill: str, strategy: str, origin: str = "",
-            when_converged: str = "fail") -> Seq:
-    """select → act → record → verify: one labelled execution."""
+            when_converged: str = "fail", params: dict | None = None) -> Seq:
+    """select → act → record → verify: one labelled execution (``params``: the skill's)."""
     return Seq(f"attempt {skill}", memory=True, children=[
         SelectPoint(device=device, skill=skill, strategy=strategy, when_converged=when_converged),
-        Act(device=device, skill=skill),
+        Act(device=device, skill=skill, params=dict(params or {})),
         Record(device=device, skill=skill, origin=origin),
         Verify(device=device, skill=skill)])
 
 
 def retry_after_failure(device: str, skill: str, tries: int, strategy: str = "mode",
-                        origin: str = "", when_converged: str = "closest") -> Retry:
+                        origin: str = "", when_converged: str = "closest",
+                        params: dict | None = None) -> Retry:
     """Act; on failure the negative is recorded and the classifier refit, and the next point is
     chosen from the same capture — up to ``tries`` executions. SUCCESS on the first success."""
     return Retry(f"retry {skill} (≤{tries} tries)",
-                 attempt(device, skill, strategy, origin, when_converged), num_failures=tries)
+                 attempt(device, skill, strategy, origin, when_converged, params),
+                 num_failures=tries)
+
+
+BELIEF_STREAK = (3, 6)
+"""Failures in a row of a skill that has succeeded before after which practice checks whether
+the device is in the state the robot believes: at least 3, at most 6 — as many as the skill's
+own success rate makes unlikely (executive.nodes.conditions.suspicious_streak)."""
+BELIEF_CHECK_TRIES = 1
+"""Executions of the complement (at its best point) in one such check."""
+
+
+def check_belief(env: BuildEnv, device: str, skill: str,
+                 streak: tuple[int, int] = BELIEF_STREAK, purpose: str = "runtime",
+                 origin: str = "") -> Seq:
+    """After ``skill`` failed: is the device already where ``skill`` leads (a person flipped the
+    switch, a crash rolled the home back)? When the failure streak suggests so, run the
+    complement at its best point: if it succeeds, the device was in the other state — the
+    streak's failures are marked wrong_state (kept, never trained on), the belief is the
+    complement's success and ``skill`` gets a fresh capture: SUCCESS. Otherwise FAILURE, with
+    the check's own failures marked wrong_state."""
+    comp = env.complement(device, skill)
+    return Seq(f"check the belief about {device}", memory=True, children=[
+        WrongStateSuspected(device=device, skill=skill, streak=streak[0], most=streak[1]),
+        Perceive(device=device, skill=comp, purpose="runtime"),
+        FailureIsSuccess(f"{comp} tried", Retry(
+            f"try {comp} (≤{BELIEF_CHECK_TRIES})", attempt(device, comp, "mode", origin),
+            num_failures=BELIEF_CHECK_TRIES)),
+        ResolveBelief(device=device, skill=skill),
+        Perceive(device=device, skill=skill, purpose=purpose)])
+
+
+def retry_with_belief_check(env: BuildEnv, device: str, skill: str, tries: int,
+                            strategy: str = "mode", origin: str = "", purpose: str = "runtime",
+                            params: dict | None = None) -> Selector:
+    """:func:`retry_after_failure`; when every try failed, :func:`check_belief` and, if the
+    device was in the other state, ``tries`` more from a fresh capture."""
+    return Selector(f"{skill}, else check the belief", memory=True, children=[
+        retry_after_failure(device, skill, tries, strategy, origin, params=params),
+        Seq(f"belief corrected: {skill} again", memory=True, children=[
+            check_belief(env, device, skill, streak=(1, 1), purpose=purpose, origin=origin),
+            retry_after_failure(device, skill, tries, strategy, origin, params=params)])])
 
 
 def complementary_swap(env: BuildEnv, device: str, skill: str, tries: int = 10,
@@ -85,7 +130,11 @@ def _label_once(env: BuildEnv, device: str, skill: str, strategy: str, origin: s
         Act(device=device, skill=skill),
         Record(device=device, skill=skill, origin=origin),
         Selector("swap on success", memory=True, children=[
-            Inverter("failed?", Verify(device=device, skill=skill)),
+            Seq("on failure", memory=True, children=[
+                Inverter("failed?", Verify(device=device, skill=skill)),
+                Selector("belief", memory=True, children=[
+                    check_belief(env, device, skill, purpose=purpose, origin=origin),
+                    _ok("belief kept")])]),
             complementary_swap(env, device, skill, swap_tries, origin, purpose)])])
 
 
@@ -107,7 +156,7 @@ def _practise_skill(env: BuildEnv, device: str, skill: str, labels: int, swap_tr
             Applicable(device=device, skill=skill),
             Seq(f"reset with {comp}", memory=True, children=[
                 Perceive(device=device, skill=comp, purpose="runtime"),
-                retry_after_failure(device, comp, 5, "mode", "practice")])]),
+                retry_with_belief_check(env, device, comp, 5, "mode", "practice")])]),
         Perceive(device=device, skill=skill, purpose="practice"),
         Selector("converged on arrival?", memory=True, children=[
             Seq("pose done", memory=True, children=[
@@ -182,21 +231,24 @@ def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.0
 
 
 def operate(env: BuildEnv, device: str, skill: str, tries: int = 3,
-            strategy: str = "mode", skip_if_done: bool = True) -> py_trees.behaviour.Behaviour:
+            strategy: str = "mode", skip_if_done: bool = True,
+            params: dict | None = None) -> py_trees.behaviour.Behaviour:
     """Execution with retry: drive to the device, capture, act at the best point; on failure
-    record the negative, refit and reselect from the same capture, up to ``tries``.
+    record the negative, refit and reselect from the same capture, up to ``tries``. ``params``
+    are the skill's own parameters (a skill plugin's declared ``parameters``).
 
     With ``skip_if_done`` nothing moves when the skill's own last success on the device already
     left it in the end state (the light is already off): acting would only fail and teach the
-    learner a wrong negative."""
+    learner a wrong negative. When every try failed, the belief about the device is checked
+    (:func:`retry_with_belief_check`). Every operation writes one run record to the store."""
     act = Seq(f"operate {device}: {skill}", memory=True, children=[
         NavToDevice(device=device),
         Perceive(device=device, skill=skill, purpose="runtime"),
-        retry_after_failure(device, skill, tries, strategy, origin="")])
-    if not skip_if_done:
-        return act
-    return Selector(f"{skill} on {device} unless done", memory=True, children=[
-        AlreadyDone(device=device, skill=skill), act])
+        retry_with_belief_check(env, device, skill, tries, strategy, params=params)])
+    if skip_if_done:
+        act = Selector(f"{skill} on {device} unless done", memory=True, children=[
+            AlreadyDone(device=device, skill=skill), act])
+    return LogRun(act, device=device, skill=skill)
 
 
 @dataclass(frozen=True)
@@ -213,42 +265,53 @@ class Subtree:
 _DEVICE = Param("device", str, REQUIRED, "device name, as in the home file")
 _SKILL = Param("skill", str, REQUIRED, "skill to run (must be usable on the device)")
 
+_PARAMS = Param("params", dict, {}, "parameters given to the skill (its declared parameters; "
+                "see `python -m skills show SKILL`)")
+_TRIES = Param("tries", int, 3, "executions at most", low=1, high=50)
+_STRATEGY = Param("strategy", str, "mode", "point choice", choices=STRATEGIES)
+_LABELS = Param("labels", int, 6, "labels per visit at most", low=1, high=100)
+_SWAP_TRIES = Param("swap_tries", int, 10, "complement executions at most after a success",
+                    low=1, high=100)
+
+# Each subtree is a module attribute so that an entry point of 'homeskills.nodes' can name it:
+# pyproject.toml registers the built-ins there, exactly as a plugin package would.
+OPERATE = Subtree(
+    "operate", "Drive to the device, perceive, act at the best point; retry after failure from "
+    "the same capture, learning from every outcome.",
+    (_DEVICE, _SKILL, _TRIES, _STRATEGY,
+     Param("skip_if_done", bool, True, "do nothing when the skill's own last success already "
+           "left the device in its end state"), _PARAMS),
+    lambda env, **c: operate(env, **c), needs_skill=True)
+RETRY_AFTER_FAILURE = Subtree(
+    "retry_after_failure", "Act on the current capture; on failure record, refit, reselect "
+    "from the same capture, up to N tries.",
+    (_DEVICE, _SKILL, _TRIES, _STRATEGY, _PARAMS),
+    lambda env, **c: retry_after_failure(**c), needs_skill=True)
+COMPLEMENTARY_SWAP = Subtree(
+    "complementary_swap", "After the skill succeeded, practise its complement around the "
+    "handed-over point until its first success.",
+    (_DEVICE, _SKILL, Param("tries", int, 10, "complement executions at most", low=1,
+                            high=100)),
+    lambda env, **c: complementary_swap(env, **c), needs_skill=True)
+PRACTICE_VISIT = Subtree(
+    "practice_visit", "One practice visit: a not-converged practice pose, back to the device, "
+    "perceive, label ≤ N or mark the pose converged.",
+    (_DEVICE, _LABELS, _SWAP_TRIES),
+    lambda env, **c: practice_visit(env, **c))
+TRAINING = Subtree(
+    "training", "Practice visits round-robin over the not-converged poses until all have "
+    "converged (or max_visits).",
+    (_DEVICE, Param("max_visits", int, 100, "safety cap on visits", low=1, high=100000),
+     _LABELS, _SWAP_TRIES),
+    lambda env, **c: training(env, **c))
+TOUR = Subtree(
+    "tour", "Home-tour initialization of one device: store it, fit the PCA basis, run the pair "
+    "until each skill has a success and a failure.",
+    (_DEVICE, Param("max_attempts", int, 100, "attempts before giving up", low=1, high=1000),
+     Param("sigma", float, 0.04, "σ (m) of the spherical prior around the hint", low=0.001,
+           high=0.5)),
+    lambda env, **c: tour(env, **c))
+
 SUBTREES: dict[str, Subtree] = {s.kind: s for s in (
-    Subtree("operate", "Drive to the device, perceive, act at the best point; retry after "
-            "failure from the same capture, learning from every outcome.",
-            (_DEVICE, _SKILL, Param("tries", int, 3, "executions at most", low=1, high=50),
-             Param("strategy", str, "mode", "point choice", choices=STRATEGIES),
-             Param("skip_if_done", bool, True, "do nothing when the skill's own last success "
-                   "already left the device in its end state")),
-            lambda env, **c: operate(env, **c), needs_skill=True),
-    Subtree("retry_after_failure", "Act on the current capture; on failure record, refit, "
-            "reselect from the same capture, up to N tries.",
-            (_DEVICE, _SKILL, Param("tries", int, 3, "executions at most", low=1, high=50),
-             Param("strategy", str, "mode", "point choice", choices=STRATEGIES)),
-            lambda env, **c: retry_after_failure(**c), needs_skill=True),
-    Subtree("complementary_swap", "After the skill succeeded, practise its complement around the "
-            "handed-over point until its first success.",
-            (_DEVICE, _SKILL, Param("tries", int, 10, "complement executions at most", low=1,
-                                    high=100)),
-            lambda env, **c: complementary_swap(env, **c), needs_skill=True),
-    Subtree("practice_visit", "One practice visit: a not-converged practice pose, back to the "
-            "device, perceive, label ≤ N or mark the pose converged.",
-            (_DEVICE, Param("labels", int, 6, "labels per visit at most", low=1, high=100),
-             Param("swap_tries", int, 10, "complement executions at most after a success",
-                   low=1, high=100)),
-            lambda env, **c: practice_visit(env, **c)),
-    Subtree("training", "Practice visits round-robin over the not-converged poses until all "
-            "have converged (or max_visits).",
-            (_DEVICE, Param("max_visits", int, 100, "safety cap on visits", low=1, high=100000),
-             Param("labels", int, 6, "labels per visit at most", low=1, high=100),
-             Param("swap_tries", int, 10, "complement executions at most after a success",
-                   low=1, high=100)),
-            lambda env, **c: training(env, **c)),
-    Subtree("tour", "Home-tour initialization of one device: store it, fit the PCA basis, run "
-            "the pair until each skill has a success and a failure.",
-            (_DEVICE, Param("max_attempts", int, 100, "attempts before giving up", low=1,
-                            high=1000),
-             Param("sigma", float, 0.04, "σ (m) of the spherical prior around the hint",
-                   low=0.001, high=0.5)),
-            lambda env, **c: tour(env, **c)),
-)}
+    OPERATE, RETRY_AFTER_FAILURE, COMPLEMENTARY_SWAP, PRACTICE_VISIT, TRAINING, TOUR)}
+"""The built-in subtrees by YAML name (the loader reads them through ``homeskills.nodes``)."""

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import sys
 
-from executive.cli import guard, open_from_args, parser
+from executive.cli import add_watch_options, guard, open_from_args, parser, tracer_from_args
 
 __all__ = ["main"]
 
@@ -22,23 +22,30 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--max-visits", type=int, default=100, help="visits per device at most")
     p.add_argument("--strategy", default=None, choices=("active", "closest", "random"),
                    help="label selection (default active learning)")
+    add_watch_options(p)
     args = p.parse_args(argv)
     from executive.api import train
     session = open_from_args(args)
-    tty = sys.stdout.isatty()
+    tracer = tracer_from_args(args, session, verb="train", argv=argv)
+    live = next((s for s in tracer.sinks if getattr(s, "mode", "") == "tree"), None)
+    tty = sys.stdout.isatty() and live is None
     visits: dict[str, int] = {}
 
     def on_visit(state):
         visits[state.device] = visits.get(state.device, 0) + 1
         text = _line(state, visits[state.device])
+        if live is not None:               # the live tree's title shows the progress
+            live.note = text
+            return
         print(f"\r{text}\033[K" if tty else text, end="" if tty else "\n", flush=True)
 
     try:
         states = train(session, args.device, max_visits=args.max_visits,
-                       strategy=args.strategy, trace=args.trace, on_visit=on_visit)
+                       strategy=args.strategy, trace=tracer, on_visit=on_visit)
     finally:
         if tty:
             print()
+        tracer.close()
         session.close()
     print(f"{'device':<20} {'skill':<20} {'pos':>4} {'neg':>4} {'poses':>6}")
     for state in states:

@@ -80,7 +80,8 @@ def search(raw: np.ndarray, labels: np.ndarray, view_of: np.ndarray, *, test_vie
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m executive.tune", description=__doc__.split(
         "\n\n")[1].replace("\n", " "))
-    p.add_argument("--world", default="aware_home", help="home (default aware_home)")
+    p.add_argument("--world", default="aware_home",
+                   help="home name or path to a home file (default aware_home)")
     p.add_argument("--device", default="orange_switch", help="device (default orange_switch)")
     p.add_argument("--skill", default=None, help="skill (default: the first of the pair)")
     p.add_argument("--views", type=int, default=10, help="views of the device (default 10)")

@@ -1,7 +1,8 @@
 """Where the executive meets the simulator: the ONE module that imports ``worlds``.
 
-It opens the home, the simulated world, the skill registry and the store, and hands them out as
-one :class:`Session`. A real robot would replace :func:`open_session` and nothing else.
+It opens the home, the robot (a plugin of ``homeskills.robots``: the simulated home,
+:class:`SimulatedHome`, unless ``robot=`` names another), the skill registry and the store, and
+hands them out as one :class:`Session`.
 """
 from __future__ import annotations
 
@@ -13,10 +14,12 @@ from typing import Any
 
 import numpy as np
 
+from executive.robots import RobotPlugin
 from executive.settings import Settings
 from learning.errors import StoreError
 
-__all__ = ["Session", "open_session", "default_store_path", "load_home", "STORE_ENV"]
+__all__ = ["Session", "open_session", "default_store_path", "load_home", "STORE_ENV",
+           "SimulatedHome"]
 
 STORE_ENV = "HOMESKILLS_STORE"
 
@@ -67,7 +70,9 @@ class Session:
     settings: Settings = field(default_factory=Settings)
     world: Any = None
     robot: Any = None
+    rate: Any = None          # executive.runner.TickRate: the robot's tick period and clock
     _models: Any = field(default=None, repr=False)
+    _close_robot: Any = field(default=None, repr=False)
 
     @property
     def models(self) -> Any:
@@ -81,7 +86,7 @@ class Session:
     def handles(self) -> dict[str, Any]:
         return dict(robot=self.robot, store=self.store, models=self.models,
                     registry=self.registry, home=self.home, rng=self.rng,
-                    settings=self.settings)
+                    settings=self.settings, rate=self.rate)
 
     world_state_path: Path | None = None
 
@@ -89,18 +94,29 @@ class Session:
         if self.world is not None:
             if self.world_state_path is not None:
                 save_world_state(self.world, self.world_state_path)
-            self.world.close()
+            if self._close_robot is None:
+                self.world.close()
             self.world = None
-        if self.store is not None:
-            self.store.close()
-            self.store = None
+        try:
+            if self._close_robot is not None:
+                close, self._close_robot = self._close_robot, None
+                close()                   # stops and disconnects the robot
+        finally:
+            if self.store is not None:
+                self.store.close()
+                self.store = None
 
 
 def open_session(world: str | Any = "aware_home", store: str | Path | Any | None = None, *,
                  seed: int = 0, image_size: tuple[int, int] = (640, 480),
                  settings: Settings | None = None, simulate: bool = True,
-                 persist_world: bool = True) -> Session:
-    """Open home, registry and store; with ``simulate`` also build the pybullet world.
+                 persist_world: bool = True, robot: str | None = None,
+                 robot_config: str | Path | dict | None = None) -> Session:
+    """Open home, registry and store; with ``simulate`` also connect the robot.
+
+    ``robot`` names a plugin of the entry-point group ``homeskills.robots`` (default
+    ``'sim'``: the simulated home in pybullet); ``robot_config`` is its settings file (YAML or
+    TOML) or a mapping of them. ``simulate=False`` opens no robot at all (checks, listings).
 
     ``world`` is a home name/path or an already loaded home; ``store`` a path, an open
     DeviceStore, or None for :func:`default_store_path`. With a store path and
@@ -117,8 +133,7 @@ def open_session(world: str | Any = "aware_home", store: str | Path | Any | None
     home = load_home(world) if isinstance(world, (str, Path)) else world
     if store is None or isinstance(store, (str, Path)):
         path = Path(store) if store is not None else default_store_path()
-        path.parent.mkdir(parents=True, exist_ok=True)
-        store = DeviceStore.open(path)
+        store = DeviceStore.open(path)        # creates the folder, or says why it cannot
     else:
         path = None
     try:
@@ -131,11 +146,19 @@ def open_session(world: str | Any = "aware_home", store: str | Path | Any | None
                       rng=np.random.default_rng(seed),
                       settings=settings or Settings.for_image(image_size[0]))
     if simulate:
-        _import_pybullet_quietly()
-        import worlds
-        session.world = worlds.SimWorld(home, seed=seed, image_size=image_size)
-        session.robot = session.world.robot
-        if path is not None and persist_world:
+        from executive.robots import DEFAULT_ROBOT, open_robot
+        from executive.runner import TickRate
+        try:
+            handle = open_robot(robot or DEFAULT_ROBOT, home, seed=seed, image_size=image_size,
+                                config=robot_config)
+        except BaseException:
+            if path is not None:
+                store.close()
+            raise
+        session.robot, session.world, session._close_robot = (handle.robot, handle.world,
+                                                               handle.close)
+        session.rate = TickRate(handle.tick_period, realtime=handle.realtime)
+        if session.world is not None and path is not None and persist_world:
             session.world_state_path = path.with_name(f"{path.stem}.{home.name}.world.json")
             restore_world_state(session.world, session.world_state_path)
     return session
@@ -153,21 +176,35 @@ def _check_homes(store: Any, home: Any) -> None:
 
 def save_world_state(world: Any, path: Path) -> None:
     """Remember the simulated devices' states (a light left on stays on for the next command,
-    as in a real home). Written atomically; the simulator's business, never the skills'."""
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps({"home": world.home.name, "devices": world.device_states()},
-                              indent=1))
-    os.replace(tmp, path)
+    as in a real home). Written atomically and synced; the simulator's business, never the
+    skills'. A world that keeps its states in ``path`` already wrote every change."""
+    world.save_states()
+    if world.state_path != path:
+        from worlds.statefile import WorldStateFile
+        WorldStateFile(path, world.home.name).write(world.device_states())
 
 
 def restore_world_state(world: Any, path: Path) -> None:
-    """Put the simulated devices back where the last command left them (if it left a file)."""
-    try:
-        saved = json.loads(path.read_text())
-    except (OSError, ValueError):
-        return
-    if saved.get("home") != world.home.name:
-        return
-    for name, state in saved.get("devices", {}).items():
-        if name in world.devices and state:
-            world.set_device_state(name, **state)
+    """Put the simulated devices back where the last command left them (if it left a file),
+    and from then on keep ``path`` up to date after every control tick that changes a device,
+    so a crash (``kill -9``) does not roll the home back while the store keeps its beliefs."""
+    world.keep_states_in(path)
+
+
+class SimulatedHome(RobotPlugin):
+    """The simulated home in pybullet (``--robot sim``, the default): a ``SimWorld`` of the
+    home and its ``SimRobot``. Robot time is simulated time; a tick is one control step."""
+
+    name = "sim"
+    summary = "the simulated home in pybullet (SimWorld / SimRobot); ground truth for evaluation"
+    ground_truth = True
+    parameters = ()
+
+    def open(self, home, *, seed, image_size, config):
+        from executive.robots import RobotHandle
+        _import_pybullet_quietly()
+        import worlds
+        from worlds.engine import TICK_DT
+        world = worlds.SimWorld(home, seed=seed, image_size=image_size)
+        return RobotHandle(world.robot, tick_period=TICK_DT, realtime=False, world=world,
+                           close=world.close)

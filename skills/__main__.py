@@ -36,6 +36,21 @@ def list_skills(registry: SkillRegistry, out: TextIO) -> None:
             print(f"      found    {b.found}", file=out)
 
 
+def list_other_groups(out: TextIO) -> None:
+    """Every other extension point's entry points, as installed (not loaded: the skills layer
+    does not import the layers above it)."""
+    import importlib.metadata as metadata
+    from homeskills.plugins import GROUPS, source_of
+    for what, group in GROUPS.items():
+        if group == ENTRY_POINT_GROUP:
+            continue
+        eps = sorted(metadata.entry_points(group=group), key=lambda e: e.name)
+        print(f"\n{what} ({group}): {len(eps)} entry points", file=out)
+        rows = [[ep.name, str(source_of(ep)), ep.value] for ep in eps]
+        for line in (_table(rows) if rows else []):
+            print(f"  {line}", file=out)
+
+
 def show_skill(registry: SkillRegistry, name: str, out: TextIO) -> None:
     """Print one skill's description, pair, prior and declared parameters."""
     cls = registry.get(name)
@@ -61,6 +76,10 @@ def main(argv: Sequence[str] | None = None, *, registry: SkillRegistry | None = 
     listing = commands.add_parser("list", help="every skill and every broken plugin")
     listing.add_argument("--strict", action="store_true",
                          help="exit 1 when any plugin is broken")
+    listing.add_argument("--all", action="store_true",
+                         help="also every other extension point's entry points (device kinds, "
+                              "strategies, tree nodes, robots); 'python -m executive plugins' "
+                              "checks them too")
     show = commands.add_parser("show", help="one skill's description and parameters")
     show.add_argument("name")
     args = parser.parse_args(argv)
@@ -68,6 +87,8 @@ def main(argv: Sequence[str] | None = None, *, registry: SkillRegistry | None = 
     registry = registry or SkillRegistry.discover()
     if args.command == "list":
         list_skills(registry, out)
+        if args.all:
+            list_other_groups(out)
         return 1 if args.strict and registry.broken else 0
     try:
         show_skill(registry, args.name, out)

@@ -159,16 +159,37 @@ def test_terminating_act_closes_the_skill_and_stops_the_arm(world):
     assert state.outcome is None
 
 
-def test_a_plugin_that_raises_fails_naming_the_plugin(world):
-    """A non-homeskills exception inside a skill is caught at Act and names the plugin."""
+def test_a_plugin_that_raises_is_an_ordinary_failure_naming_the_plugin(world):
+    """A non-homeskills exception inside a skill is caught at Act: FAILURE naming the plugin
+    and the exception, no fault (the tree may go on), no outcome, the arm stopped once."""
     world["registry"] = SkillRegistry.from_classes(scripted_pair(raises=ZeroDivisionError("x")))
     state = perceived(world)
     state.point, state.selected = state.capture.points[0], 0
     stops = world["robot"].stop_calls
-    assert tick(Act(device=DEVICE, skill=ON), world)[0] == Status.FAILURE
-    assert "skill plugin 'scripted.on'" in world["context"].fault
-    assert "ZeroDivisionError" in world["context"].fault
+    act = Act(device=DEVICE, skill=ON)
+    assert tick(act, world)[0] == Status.FAILURE
+    assert world["context"].fault is None
+    assert act.feedback_message.startswith("skill plugin 'scripted.on'")
+    assert "raised ZeroDivisionError: x after 1 tick; nothing recorded" in act.feedback_message
     assert world["robot"].stop_calls == stops + 1
+    assert state.outcome is None and state.tries == 0
+
+
+def test_a_plugin_whose_constructor_raises_fails_without_moving(world):
+    """A skill class that raises when created: FAILURE naming it, no motion, no fault."""
+    on, off = scripted_pair()
+
+    def broken_init(self, **params):
+        raise KeyError("calibration")
+    world["registry"] = SkillRegistry.from_classes((type("BrokenOn", (on,), {"__init__": broken_init}), off))
+    state = perceived(world)
+    state.point, state.selected = state.capture.points[0], 0
+    moves = len(world["robot"].motion_calls)
+    act = Act(device=DEVICE, skill=ON)
+    assert tick(act, world) == (Status.FAILURE, 1)
+    assert world["context"].fault is None
+    assert "raised KeyError: 'calibration' when created" in act.feedback_message
+    assert len(world["robot"].motion_calls) == moves
 
 
 def test_record_appends_once_and_refits(world):
@@ -189,17 +210,28 @@ def test_record_appends_once_and_refits(world):
     assert tick(Labelled(device=DEVICE, skill=OFF), world)[0] == Status.FAILURE
 
 
-def test_converged_needs_a_model(world):
-    """Converged is FAILURE without a classifier, and answers once one exists."""
+def test_converged_needs_a_model_and_follows_the_stop_rule(world):
+    """Converged is FAILURE without a classifier; with one, FAILURE while an untried candidate
+    lies closer to the boundary than the support vectors, SUCCESS once every one is labelled."""
     state = perceived(world)
-    assert tick(Converged(device=DEVICE, skill=ON), world)[0] == Status.FAILURE
-    for i in range(8):
-        state.selected, state.point = i, state.capture.points[i]
-        state.outcome = Outcome(bool(state.point[2] > 1.0) if i > 1 else i == 0, None)
-        tick(Record(device=DEVICE, skill=ON), world)
     node = Converged(device=DEVICE, skill=ON)
-    assert tick(node, world)[0] in (Status.SUCCESS, Status.FAILURE)
-    assert "converged" in node.feedback_message
+    assert tick(node, world)[0] == Status.FAILURE
+    assert node.feedback_message.startswith("not converged: no classifier yet")
+    for i, ok in ((0, True), (1, False)):
+        state.selected, state.point = i, state.capture.points[i]
+        state.outcome = Outcome(ok, None)
+        tick(Record(device=DEVICE, skill=ON), world)
+    model = world["models"].get(DEVICE, ON)
+    untried = sorted(set(range(len(state.capture.indices))) - state.tried)
+    closest = np.abs(model.decision_function(state.capture.features[untried])).min()
+    assert closest < model.support_margin()          # the stop rule does not hold on this view
+    node = Converged(device=DEVICE, skill=ON)
+    assert tick(node, world)[0] == Status.FAILURE
+    assert node.feedback_message.startswith("not converged: closest to the boundary")
+    state.tried.update(range(len(state.capture.indices)))
+    node = Converged(device=DEVICE, skill=ON)
+    assert tick(node, world)[0] == Status.SUCCESS
+    assert node.feedback_message == "converged: every candidate of this view is labelled"
 
 
 def test_applicable_and_practice_pose_bookkeeping(world):

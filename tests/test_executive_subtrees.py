@@ -1,4 +1,7 @@
 """The paper's subtrees, tick by tick, on the stand-in robot and scripted skills."""
+import re
+
+import numpy as np
 import pytest
 from py_trees.common import Status
 
@@ -59,43 +62,67 @@ def test_tour_fails_clearly_when_a_success_never_comes(session):
 
 
 def test_retry_after_failure_records_and_reselects_from_the_same_capture(session):
-    """operate: a failure is recorded, the next point comes from the same frame, success ends."""
+    """operate: the first try fails and is recorded as a negative, the second try acts at a new
+    point of the same capture and succeeds, and that ends the retry."""
     env = BuildEnv(session["home"], session["registry"])
     run(session, tour(env, DEVICE), origin="tour")
-    # make the first runtime pick fail: success only well above the hint
-    session["registry"] = SkillRegistry.from_classes(scripted_pair(lambda p: p[2] > 1.06))
+    calls = []
+
+    def second_call_works(point):
+        calls.append(point)
+        return len(calls) >= 2
+    session["registry"] = SkillRegistry.from_classes(scripted_pair(second_call_works))
     result, context, tracer = run(session, operate(env, DEVICE, ON, tries=6, skip_if_done=False),
                                   tag="t1")
+    assert result.ok
     runtime = session["store"].examples(DEVICE, ON, origin="runtime")
-    assert len(runtime) == context.state(DEVICE, ON).tries >= 1
+    assert context.state(DEVICE, ON).tries == 2 and [e.label for e in runtime] == [False, True]
     assert all(e.tag == "t1" for e in runtime)
-    assert len({e.frame_id for e in runtime}) == 1                 # one capture for all tries
-    assert len({tuple(e.point) for e in runtime}) == len(runtime)  # never the same point twice
-    if result.ok:
-        assert runtime[-1].label and not any(e.label for e in runtime[:-1])
-    order = leaf_order(tracer)
-    assert order[:2] == ["nav_to_device", "perceive"] and order.count("perceive") == 1
-    assert session["store"].discard("t1") == len(runtime)
+    assert len({e.frame_id for e in runtime}) == 1                 # one capture for both tries
+    assert not np.allclose(runtime[0].point, runtime[1].point)     # a new point the second time
+    assert [k for k in leaf_order(tracer) if k.isidentifier()] == [
+                                  "nav_to_device", "perceive",
+                                  "select_point", "act", "record", "verify",
+                                  "select_point", "act", "record", "verify"]
+    assert session["store"].discard("t1") == 2
 
 
 def test_complementary_swap_runs_the_complement_after_a_success(session):
-    """In practice, a success of B is followed by B* around the handed-over point."""
+    """In practice, every success of B is followed by a swap: a capture around B's handed-over
+    next_point, then B* until its first success; a failure of B is followed by no swap."""
     env = BuildEnv(session["home"], session["registry"])
     run(session, tour(env, DEVICE), origin="tour")
     session["log"].clear()
     result, context, tracer = run(session, training(env, DEVICE, max_visits=2), origin="practice")
     assert not result.fault
-    names = [name for name, _ in session["log"]]
-    assert OFF in names                   # the complement was practised after a success
-    swaps = [e for e in tracer.events if e["node"].endswith("swap to scripted.off")
-             and e["status"] == "SUCCESS"]
-    successes_on = [e for e in tracer.events if "verify(test_switch, scripted.on)" in e["node"]
-                    and e["status"] == "SUCCESS" and "label scripted.on" in e["node"]]
-    assert len(swaps) <= len(successes_on) + 1
-    practice = [e for e in session["store"].examples(DEVICE, ON) if e.origin == "practice"] + \
-        [e for e in session["store"].examples(DEVICE, OFF) if e.origin == "practice"]
-    assert practice and all(e.pose_id in (0, 1) for e in practice)
-    assert max(sum(1 for e in practice if e.frame_id == f) for f in {e.frame_id for e in practice}) <= 10
+    finished = [e for e in tracer.events if e["status"] in ("SUCCESS", "FAILURE")]
+    label_verdicts = [e for e in finished if e["node"].endswith("verify(test_switch, scripted.on)")
+                      and "/label scripted.on/" in e["node"] and "/swap to " not in e["node"]]
+    swap_captures = [e for e in finished if e["node"].endswith(
+        "swap to scripted.off/perceive(test_switch, scripted.off)")]
+    successes = [e for e in label_verdicts if e["status"] == "SUCCESS"]
+    assert successes and len(label_verdicts) > len(successes)      # both outcomes happened
+    assert len(swap_captures) == len(successes)
+    for verdict, capture in zip(successes, swap_captures):
+        assert verdict["tick"] <= capture["tick"]
+    # each swap captured around the point B handed on: B's point 5 cm lower (scripted_pair)
+    on_successes = [p for name, p in session["log"] if name == ON and p[2] > 1.0]
+    centres = [np.array(re.search(r"around \[([^]]+)\]", e["message"]).group(1).split(", "),
+                        float) for e in swap_captures]
+    assert len(on_successes) == len(centres)
+    for point, centre in zip(on_successes, centres):
+        assert np.allclose(centre, point + [0.0, 0.0, -0.05], atol=1e-3)
+    # inside each swap B* runs until its first success, then stops
+    swap_acts = [e for e in finished if "/swap to scripted.off/" in e["node"]
+                 and e["node"].endswith("verify(test_switch, scripted.off)")]
+    runs, current = [], []
+    for e in swap_acts:
+        current.append(e["status"])
+        if e["status"] == "SUCCESS":
+            runs.append(current)
+            current = []
+    assert len(runs) == len(successes) and not current
+    assert all(r[-1] == "SUCCESS" and "SUCCESS" not in r[:-1] for r in runs)
 
 
 def test_training_stops_when_every_pose_has_converged(session):
@@ -110,18 +137,42 @@ def test_training_stops_when_every_pose_has_converged(session):
     assert result.ok and len(session["robot"].calls_to("navigate_to")) == calls
 
 
-def test_a_fault_stops_the_tree_and_keeps_what_was_recorded(session):
-    """A plugin exception mid-operation stops the run with a fault; earlier examples stay."""
+def test_a_raising_plugin_fails_each_try_records_nothing_and_is_no_fault(session):
+    """A plugin exception mid-operation is an ordinary failure of each try: the retry runs all
+    3 tries, each stops the arm, nothing is recorded, the reason is in the trace, no fault."""
     env = BuildEnv(session["home"], session["registry"])
     run(session, tour(env, DEVICE), origin="tour")
     before = session["store"].counts(DEVICE, ON)
     session["registry"] = SkillRegistry.from_classes(scripted_pair(raises=RuntimeError("boom")))
     stops = session["robot"].stop_calls
     result, _, tracer = run(session, operate(env, DEVICE, ON, tries=3, skip_if_done=False))
-    assert result.fault and "RuntimeError: boom" in result.fault
+    assert result.status == Status.FAILURE and result.fault is None
     assert session["store"].counts(DEVICE, ON) == before
-    assert session["robot"].stop_calls > stops
-    assert any(e["status"] == "FAILURE" and "fault" in e["message"] for e in tracer.events)
+    assert session["robot"].stop_calls == stops + 3
+    raised = [e for e in tracer.events if e["status"] == "FAILURE"
+              and e["node"].endswith("act(test_switch, scripted.on)")]
+    assert len(raised) == 3
+    assert all("raised RuntimeError: boom after 1 tick" in e["message"] for e in raised)
+
+
+def test_force_success_around_a_raising_plugin_lets_the_tree_go_on(session):
+    """force_success around an operate whose plugin raises: the tree ends SUCCESS, the next
+    sibling runs, the arm was stopped."""
+    from py_trees.behaviours import Success
+    from py_trees.composites import Sequence
+    from py_trees.decorators import FailureIsSuccess
+    env = BuildEnv(session["home"], session["registry"])
+    run(session, tour(env, DEVICE), origin="tour")
+    session["registry"] = SkillRegistry.from_classes(scripted_pair(raises=RuntimeError("boom")))
+    stops = session["robot"].stop_calls
+    after = Success(name="next step")
+    root = Sequence("evening", memory=True, children=[
+        FailureIsSuccess("force success", operate(env, DEVICE, ON, tries=1, skip_if_done=False)),
+        after])
+    result, _, tracer = run(session, root)
+    assert result.ok and result.fault is None and after.status == Status.SUCCESS
+    assert session["robot"].stop_calls == stops + 1
+    assert any("raised RuntimeError: boom" in e["message"] for e in tracer.events)
 
 
 def test_operate_skips_when_its_own_last_success_left_the_device_done(session):

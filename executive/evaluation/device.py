@@ -109,23 +109,28 @@ def _pictures(session, device, pair, kind, cfg, out: Path, seed: int) -> list[di
     return pictures
 
 
-def evaluate_device(home_name: str, device: str, cfg_dict: dict, out: str) -> dict:
+def evaluate_device(home: str, device: str, cfg_dict: dict, out: str) -> dict:
     """Tour → train → test trials → baselines → learning curves → adaptation for one device.
+
+    ``home`` is a home name or a home file's path. Seeds, store and result files are named by
+    the home's own name, so a home gives the same numbers whichever way it is named.
 
     BLAS runs single-threaded, as in joblib's worker processes, so that a device's numbers do
     not depend on ``--jobs`` (threaded reductions round differently)."""
     from threadpoolctl import threadpool_limits
     with threadpool_limits(limits=1):
-        return _evaluate_device(home_name, device, cfg_dict, out)
+        return _evaluate_device(home, device, cfg_dict, out)
 
 
-def _evaluate_device(home_name: str, device: str, cfg_dict: dict, out: str) -> dict:
+def _evaluate_device(home: str, device: str, cfg_dict: dict, out: str) -> dict:
     from executive.api import tour, train
     from executive.evaluation import baselines, curves, lifelong
     from executive.evaluation.trials import plan_trials, run_open_loop
     from executive.evaluation.views import heldout_set
-    from executive.wiring import open_session
+    from executive.wiring import load_home, open_session
     cfg, out = EvalConfig.from_dict(cfg_dict), Path(out)
+    loaded = load_home(home)
+    home_name = loaded.name
     log = _Log(f"{home_name}/{device}")
     seed = derive_seed(cfg.seed, "device", home_name, device)
     stores = out / "stores"
@@ -133,7 +138,7 @@ def _evaluate_device(home_name: str, device: str, cfg_dict: dict, out: str) -> d
     active_path = stores / f"{home_name}__{device}.sqlite"
     for suffix in ("", "-wal", "-shm"):
         Path(str(active_path) + suffix).unlink(missing_ok=True)
-    session = open_session(home_name, active_path, seed=seed, image_size=cfg.image_size,
+    session = open_session(loaded, active_path, seed=seed, image_size=cfg.image_size,
                            settings=make_settings(cfg), persist_world=False)
     result: dict = {"home": home_name, "device": device, "config": cfg.to_dict(), "timing": {}}
     try:

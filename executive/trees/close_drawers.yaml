@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../task-tree.schema.json
 description: Close both drawers of aware_home (included by evening_routine.yaml).
 tree:
   sequence:

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../task-tree.schema.json
 description: >
   The evening routine in aware_home: both light switches off, then both drawers closed.
   A device that cannot be operated does not stop the others: each light is its own step that

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../task-tree.schema.json
 description: >
   Autonomous practice for every device of aware_home: visit the practice poses that have not
   converged, round-robin, until all have (at most 60 visits per device; run again to continue).

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../task-tree.schema.json
 description: >
   The home tour (initialization) of aware_home: for every device, store it, fit the PCA basis on
   the first capture and run its skill pair until each skill has a success and a failure.
