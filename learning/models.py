@@ -118,7 +118,7 @@ class SkillModels:
 
     def _fit(self, device: str, skill: str, drop: int = 0) -> BalancedSVM | None:
         record = self.store.skill_record(device, skill)
-        data = self.store.example_arrays(device, skill)
+        data = self.store.example_arrays(device, skill, usable_only=True)
         X, y = data["features"], data["labels"]
         basis = None if record is None else record.basis
         if basis is not None and len(X) and X.shape[1] != basis.n_features_in_:
