@@ -29,7 +29,7 @@ from learning.errors import StoreError
 from learning.store_examples import ExampleQueries
 from learning.store_skills import SkillQueries
 from learning.store_records import (ORIGINS, RUN_OUTCOMES, STATUSES, DeviceRecord, Example,
-                                    RunRecord, SkillRecord, Visit, npy_load)
+                                    RunRecord, SkillRecord, Visit)
 from learning.store_schema import APPLICATION_ID, MAGIC, MIGRATIONS
 
 __all__ = ["DeviceStore", "DeviceRecord", "SkillRecord", "Example", "RunRecord", "Visit",

@@ -18,7 +18,9 @@ from learning.store_records import ORIGINS, STATUSES, Example, npy_bytes, npy_lo
 
 __all__ = ["ExampleQueries"]
 
-_COLUMNS = ("id, features, label, x, y, z, frame_id, pose_id, origin, stamp, tag, status")
+_COLUMNS = ("id, features, label, x, y, z, frame_id, pose_id, origin, stamp, tag, status, "
+            "rx, ry, rz")
+_NAN = float("nan")
 
 
 def _marks(values: Sequence) -> str:
@@ -41,15 +43,20 @@ class ExampleQueries:
         if example.status not in STATUSES or (example.status != "ok" and example.label):
             raise StoreError(f"example status {example.status!r} is not one of {STATUSES} "
                              f"('wrong_state' only for a failure)")
+        reference = (None, None, None)
+        if example.reference is not None:
+            reference = tuple(float(v) for v in np.asarray(example.reference, float).reshape(3))
+            if not all(np.isfinite(reference)):
+                raise StoreError(f"example reference must be finite; got {list(reference)}")
         features = npy_bytes(np.asarray(example.features, dtype=np.float32).reshape(-1))
         row = (device, skill, features, int(bool(example.label)), *point.tolist(),
                example.frame_id, None if example.pose_id is None else int(example.pose_id),
                example.origin, float(example.stamp), example.tag, example.status,
-               zlib.crc32(features))
+               zlib.crc32(features), *reference)
         return self._write(lambda conn: conn.execute(
             "INSERT INTO examples (device, skill, features, label, x, y, z, frame_id, pose_id, "
-            "origin, stamp, tag, status, crc) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
-            row).lastrowid)
+            "origin, stamp, tag, status, crc, rx, ry, rz) "
+            "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)", row).lastrowid)
 
     def examples(self, device: str, skill: str, origin: str | None = None,
                  tag: str | None = None, status: str | None = None) -> list[Example]:
@@ -62,8 +69,8 @@ class ExampleQueries:
                 sql += f" AND {column} = ?"
                 args.append(value)
         return [Example(npy_load(f), bool(lab), np.array([x, y, z]), fid, pid, org, st, tg, i,
-                        status_)
-                for i, f, lab, x, y, z, fid, pid, org, st, tg, status_
+                        status_, None if rx is None else np.array([rx, ry, rz]))
+                for i, f, lab, x, y, z, fid, pid, org, st, tg, status_, rx, ry, rz
                 in self._read(sql + " ORDER BY id", args)]
 
     def counts(self, device: str, skill: str) -> tuple[int, int]:
@@ -149,19 +156,40 @@ class ExampleQueries:
         return self._write(lambda conn: conn.execute(sql, args).rowcount)
 
     def example_arrays(self, device: str, skill: str, *,
-                       usable_only: bool = True) -> tuple[np.ndarray, np.ndarray]:
-        """Raw features (n, D) float32 and labels (n,) int of (device, skill), in insertion
-        order, read in one snapshot — what a classifier is fitted on: by default only the
-        usable examples (no wrong-state failures)."""
-        sql = "SELECT features, label FROM examples WHERE device = ? AND skill = ?"
+                       usable_only: bool = True) -> dict[str, np.ndarray]:
+        """What a classifier of (device, skill) is fitted on, read in one snapshot, in
+        insertion order — by default only the usable examples (no wrong-state failures):
+        ``features`` (n, D) float32 raw features, ``labels`` (n,), ``points`` (n, 3),
+        ``references`` (n, 3; NaN where an example has none), ``ids`` and ``origins``."""
+        sql = ("SELECT id, features, label, x, y, z, rx, ry, rz, origin FROM examples "
+               "WHERE device = ? AND skill = ?")
         if usable_only:
             sql += " AND status = 'ok'"
         with self._snapshot():
             rows = self._read(sql + " ORDER BY id", (device, skill))
         if not rows:
-            return np.zeros((0, 0), np.float32), np.zeros(0, np.int64)
-        X = np.stack([npy_load(f) for f, _ in rows]).astype(np.float32, copy=False)
-        return X, np.array([lab for _, lab in rows], dtype=np.int64)
+            return {"features": np.zeros((0, 0), np.float32), "labels": np.zeros(0, np.int64),
+                    "points": np.zeros((0, 3)), "references": np.zeros((0, 3)),
+                    "ids": np.zeros(0, np.int64), "origins": np.zeros(0, dtype=object)}
+        return {"features": np.stack([npy_load(r[1]) for r in rows]).astype(np.float32,
+                                                                             copy=False),
+                "labels": np.array([r[2] for r in rows], dtype=np.int64),
+                "points": np.array([r[3:6] for r in rows], dtype=np.float64),
+                "references": np.array([[_NAN if v is None else v for v in r[6:9]]
+                                        for r in rows], dtype=np.float64),
+                "ids": np.array([r[0] for r in rows], dtype=np.int64),
+                "origins": np.array([r[9] for r in rows], dtype=object)}
+
+    def example_positions(self, device: str, skill: str
+                          ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Where each usable example of (device, skill) was tried: points (n, 3), the located
+        references (n, 3; NaN where none) and labels (n,), without loading the features."""
+        rows = self._read("SELECT x, y, z, rx, ry, rz, label FROM examples WHERE device = ? "
+                          "AND skill = ? AND status = 'ok' ORDER BY id", (device, skill))
+        if not rows:
+            return np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0, np.int64)
+        a = np.array([[_NAN if v is None else v for v in r] for r in rows], dtype=np.float64)
+        return a[:, :3], a[:, 3:6], a[:, 6].astype(np.int64)
 
     def state_key(self, device: str, skill: str) -> tuple:
         """Changes whenever what a classifier of (device, skill) learns from changes:

@@ -35,6 +35,7 @@ class Example:
     tag: str = ""                    # free label, e.g. an evaluation trial; see DeviceStore.discard
     id: int | None = None            # set when read back from the store
     status: str = "ok"               # one of STATUSES; only a failure can be 'wrong_state'
+    reference: np.ndarray | None = None   # (3,) base frame: the device's located reference
 
     @property
     def usable(self) -> bool:

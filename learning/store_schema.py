@@ -90,8 +90,22 @@ def _migrate_to_v2(conn: sqlite3.Connection) -> None:
                      [(zlib.crc32(features), i) for i, features in rows])
 
 
+# v3: where the device's reference point was located in the capture an example came from (an
+# example's geometry is its point relative to it; NULL for examples from before localisation).
+_SCHEMA_V3 = """
+ALTER TABLE examples ADD COLUMN rx REAL;
+ALTER TABLE examples ADD COLUMN ry REAL;
+ALTER TABLE examples ADD COLUMN rz REAL;
+"""
+
+
+def _migrate_to_v3(conn: sqlite3.Connection) -> None:
+    _run_script(conn, _SCHEMA_V3)
+
+
 MIGRATIONS: dict[int, Callable[[sqlite3.Connection], None]] = {1: _migrate_to_v1,
-                                                                 2: _migrate_to_v2}
+                                                                 2: _migrate_to_v2,
+                                                                 3: _migrate_to_v3}
 """Target version -> the function migrating a store of the previous version to it (inside one
 transaction). A schema change is a new entry; :func:`schema_version` follows."""
 
