@@ -30,6 +30,7 @@ class Capture:
     pose_id: int | None = None       # the practice pose this capture was taken from, if any
     located: np.ndarray | None = None    # (3,) the device's reference point in this capture
     located_score: float | None = None   # correlation of the landmark match (None: not found)
+    shift: np.ndarray | None = None      # (3,) located − where the pose belief put it
 
     @property
     def points(self) -> np.ndarray:

@@ -56,6 +56,8 @@ def build_parser():
     p.add_argument("--nav-error-scale", type=float, default=1.0, metavar="X",
                    help="the simulated base localises X times worse (2: forward 3.6 cm, "
                         "lateral 2 cm, heading 4°)")
+    p.add_argument("--traces", action="store_true",
+                   help="write each device's tour and training traces to DIR/traces")
     p.add_argument("--prior", choices=("auto", "none"), default=None,
                    help="borrow examples from other devices of a kind (default: the "
                         "executive's setting)")
@@ -104,6 +106,7 @@ def config_from_args(args):
         cfg.method["prior"] = args.prior
     cfg.prior_from = args.prior_from
     cfg.nav_error_scale = args.nav_error_scale
+    cfg.traces = args.traces
     return cfg
 
 

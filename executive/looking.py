@@ -68,8 +68,8 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
     from perception.cloud import RegisteredCloud
     frame = robot.capture()
     cloud = RegisteredCloud.from_frame(frame)
-    located, score = _locate(store, settings, device, skill, frame, cloud, believed,
-                             handles["rng"])
+    located, score, shift = _locate(store, settings, device, skill, frame, cloud, believed,
+                                    handles["rng"])
     region = None
     if request.on_device:
         from perception.device_region import find_device
@@ -96,7 +96,7 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
     space = handles["models"].space
     features = space.transform(raw, geometry, basis)
     return Capture(frame, cloud, centre, np.asarray(indices), raw, features, request.pose_id,
-                   located=located, located_score=score)
+                   located=located, located_score=score, shift=shift)
 
 
 def _in_view(cloud, centres: list[np.ndarray], sigma, limit: float, device: str
@@ -116,12 +116,13 @@ def _in_view(cloud, centres: list[np.ndarray], sigma, limit: float, device: str
 
 
 def _locate(store, settings, device: str, skill: str, frame, cloud, believed: np.ndarray,
-            rng) -> tuple[np.ndarray, float | None]:
+            rng) -> tuple[np.ndarray, float | None, np.ndarray]:
     """The device's reference in this capture — the centre of the device's region in the
-    capture its landmark was cut from — found from the skill's landmark, or from the belief.
-    A skill without a landmark gets one cut from this capture (its first)."""
+    capture its landmark was cut from — found from the skill's landmark, or from the belief;
+    its correlation score (None: not found); and how far from where the pose belief put it the
+    device was found. A skill without a landmark gets one cut from this capture (its first)."""
     if not settings.localize:
-        return believed, None
+        return believed, None, np.zeros(3)
     from perception.landmark import Landmark, locate
     arrays = store.skill_arrays(device, skill, LANDMARK)
     if not arrays:
@@ -131,11 +132,13 @@ def _locate(store, settings, device: str, skill: str, frame, cloud, believed: np
         landmark = Landmark.from_frame(frame, believed)
         store.set_skill_arrays(device, skill, LANDMARK, {**landmark.to_arrays(),
                                                          "anchor": anchor})
-        return believed + anchor, 1.0
+        return believed + anchor, 1.0, np.zeros(3)
     anchor = np.asarray(arrays.get("anchor", np.zeros(3)), float)
     found = locate(frame, Landmark.from_arrays(arrays), believed,
                    search_m=settings.localize_search, refine_m=settings.localize_refine)
-    return (found.point + anchor, found.score) if found.found else (believed + anchor, None)
+    if not found.found:
+        return believed + anchor, None, np.zeros(3)
+    return found.point + anchor, found.score, found.shift
 
 
 def _success_offset(handles, device: str, skill: str) -> np.ndarray:

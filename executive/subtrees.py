@@ -120,7 +120,8 @@ def complementary_swap(env: BuildEnv, device: str, skill: str, tries: int = 10,
     comp = env.complement(device, skill)
     return Seq(f"swap to {comp}", memory=True, children=[
         Perceive(device=device, skill=comp, reference="handoff", purpose=purpose),
-        retry_after_failure(device, comp, tries, strategy="active", origin=origin)])
+        retry_after_failure(device, comp, tries, strategy="active", origin=origin,
+                            when_converged="mode")])
 
 
 def _label_once(env: BuildEnv, device: str, skill: str, strategy: str, origin: str,
@@ -199,10 +200,11 @@ def training(env: BuildEnv, device: str, max_visits: int = 100, labels: int = 6,
         AllPosesConverged(device=device)])
 
 
-def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.04) -> Seq:
+def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.04,
+         strategy: str = "explore") -> Seq:
     """Initialization: store the device, drive to its parking pose, capture, fit the PCA basis
-    there, sample around the pointer hint (σ = ``sigma``) and run the pair at random candidates
-    until the first skill has a success and a failure and its complement a success (FAILURE
+    there, sample around the pointer hint (σ = ``sigma``) and run the pair at candidates picked
+    by ``strategy`` ('explore': away from the points tried; the paper: 'random') until the first skill has a success and a failure and its complement a success (FAILURE
     after ``max_attempts``). The complement's failures are recorded when they happen; some
     complements hardly ever fail near the hint (an open drawer closes wherever it is pushed),
     and waiting for one would never end.
@@ -211,7 +213,7 @@ def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.0
     handed-over point, where a drawer always closes and the tour would never see it fail."""
     first, second = env.pair(device)
     one = Seq(f"tour attempt {first}", memory=True, children=[
-        SelectPoint(device=device, skill=first, strategy="random"),
+        SelectPoint(device=device, skill=first, strategy=strategy),
         Act(device=device, skill=first),
         Record(device=device, skill=first, origin="tour"),
         Selector("swap on success", memory=True, children=[
@@ -220,7 +222,7 @@ def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.0
                 Perceive(device=device, skill=second, reference="device", sigma=sigma,
                          purpose="tour"),
                 Retry(f"retry {second} (≤{max_attempts} tries)",
-                      attempt(device, second, "random", "tour"), num_failures=max_attempts)])]),
+                      attempt(device, second, strategy, "tour"), num_failures=max_attempts)])]),
         Labelled(device=device, skill=first),
         Labelled(device=device, skill=second, negatives=0)])
     return Seq(f"tour {device}", memory=True, children=[

@@ -78,8 +78,9 @@ class Active(QueryStrategy):
     """Schohn & Cohn: closest to the boundary, until the stop rule says the learner converged.
 
     ``min_per_class``: the stop rule is overridden (``Pick.guarded``) while either class has
-    fewer labels; ``refuse_one_sided``: nor does it stop while the classifier predicts one class
-    for every candidate. ``stop``: ``"support_margin"`` (the paper) or ``"stable"`` (the
+    fewer labels (with ``stop="stable"``, a skill with 4 × that many successes needs no more
+    failures: it hardly ever fails); ``refuse_one_sided``: nor does it stop while the classifier
+    predicts one class for every candidate (with ``"stable"``, only failures everywhere). ``stop``: ``"support_margin"`` (the paper) or ``"stable"`` (the
     classifier without its last ``stable_labels`` labels agrees with the current one on this
     view's candidates with Cohen's κ ≥ ``stable_kappa``).
     """
@@ -116,11 +117,15 @@ class Active(QueryStrategy):
         best = int(np.argmin(np.abs(decision)))
         margin = float(abs(decision[best]))
         n_neg, n_pos = query.counts
-        if min(n_neg, n_pos) < self.min_per_class:
+        # a skill that has succeeded many times and hardly ever failed (a drawer closes wherever
+        # it is pushed) has no more failures to find: its few are enough
+        rarely_fails = n_pos >= 4 * self.min_per_class
+        if n_pos < self.min_per_class or (n_neg < self.min_per_class and not rarely_fails):
             return Pick(best, False, f"closest to the boundary |d| = {margin:.3f} (only "
                                      f"{n_neg} failures / {n_pos} successes so far)", margin)
         positive = decision > 0
-        if self.refuse_one_sided and positive.sum() in (0, len(positive)):
+        if self.refuse_one_sided and (not positive.any()
+                                      or (positive.all() and not rarely_fails)):
             side = "successes" if positive.all() else "failures"
             return Pick(best, False, f"closest to the boundary |d| = {margin:.3f} (the "
                                      f"classifier predicts only {side} here)", margin)

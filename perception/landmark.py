@@ -184,6 +184,9 @@ def locate_once(frame: Frame, landmark: Landmark, predicted: np.ndarray, *,
     if len(delta) < 10:
         return Located(predicted.copy(), float(score), np.zeros(3), False)
     point = landmark.reference + np.median(delta, axis=0)
+    if np.linalg.norm(point - predicted) > max(search_m, 0.05) * 1.5:
+        # a match this far from the belief is another part of the scene, not the device
+        return Located(predicted.copy(), float(score), np.zeros(3), False)
     return Located(point, float(score), point - predicted, True)
 
 

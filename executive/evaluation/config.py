@@ -56,6 +56,7 @@ class EvalConfig:
     method: dict = field(default_factory=dict)     # executive Settings overrides (the method)
     prior_from: str = ""          # a previous evaluation's folder: borrow from its stores
     nav_error_scale: float = 1.0  # the simulated base's navigation error × this
+    traces: bool = False          # write the tour's and the training's traces (DIR/traces)
     extra: dict = field(default_factory=dict)
 
     def trials_for(self, home: str, device: str) -> int:

@@ -31,6 +31,15 @@ def prior_stores(folder: Path) -> list[str]:
     return sorted(str(p) for p in (folder / "stores").glob("*.sqlite") if p.stem.count("__") == 1)
 
 
+def _trace_path(cfg: EvalConfig, out: Path, home: str, device: str, part: str) -> Path | None:
+    """Where the trace of one part of a device's evaluation goes (None: no traces)."""
+    if not cfg.traces:
+        return None
+    path = Path(out) / "traces" / f"{home}__{device}__{part}.jsonl"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return path
+
+
 def result_path(out: Path, home: str, device: str) -> Path:
     return Path(out) / "results" / f"{home}__{device}.json"
 
@@ -158,7 +167,8 @@ def _evaluate_device(home: str, device: str, cfg_dict: dict, out: str) -> dict:
         t = time.perf_counter()
         log("home tour")
         try:
-            tour(session, device, max_attempts=cfg.tour_attempts)
+            tour(session, device, max_attempts=cfg.tour_attempts,
+                 trace=_trace_path(cfg, out, home_name, device, "tour"))
         except RobotError as exc:        # reported, and the other devices go on
             log(f"NOT EVALUATED: {exc}")
             result["error"] = str(exc)
@@ -177,6 +187,7 @@ def _evaluate_device(home: str, device: str, cfg_dict: dict, out: str) -> dict:
         for fault in range(4):                  # training resumes from the store
             try:
                 states = train(session, device, max_visits=max(1, cfg.max_visits - len(visits)),
+                               trace=_trace_path(cfg, out, home_name, device, f"train{fault}"),
                                on_visit=on_visit)
                 break
             except RobotError as exc:

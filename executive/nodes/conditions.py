@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from executive.nodes.base import ExecutiveNode, Status
 from skills.params import REQUIRED, Param
 

@@ -42,7 +42,8 @@ class SelectPoint(ExecutiveNode):
         Param("skill", str, REQUIRED, "skill whose classifier ranks the candidates"),
         Param("strategy", str, "active", "how to choose", choices=STRATEGIES),
         Param("when_converged", str, "fail", "what 'active' does when the learner has converged:"
-              " fail, or take the candidate closest to the boundary", choices=("fail", "closest")),
+              " fail, take the candidate closest to the boundary, or act where execution would "
+              "(the device just needs resetting)", choices=("fail", "closest", "mode")),
     )
 
     def step(self) -> Status:
@@ -97,5 +98,8 @@ class SelectPoint(ExecutiveNode):
             if self.config["when_converged"] == "closest" and len(untried):
                 margins = np.abs(np.asarray(model.decision_function(query.features)))
                 return untried[int(np.argmin(margins))], "converged; closest to the boundary"
+            if self.config["when_converged"] == "mode" and len(untried):
+                choice, reason = self._mode(model, capture, untried)
+                return choice, f"converged; acting where execution would: {reason}"
             return None, f"converged: {pick.reason}" if pick.converged else pick.reason
         return untried[int(pick.index)], pick.reason
