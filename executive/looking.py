@@ -37,7 +37,9 @@ class LookRequest:
 
     ``centre`` (base frame) replaces the device's reference as the centre of the search prior
     (the point a complement handed over); ``sigma`` replaces the skill's search σ (a number for
-    a spherical prior); ``fit_basis`` fits and stores the PCA basis on this capture (the tour).
+    a spherical prior; ``sigma_scale`` scales the skill's σ); ``fit_basis`` fits and stores the
+    PCA basis on this capture (the tour); ``on_device`` samples only on and next to the device
+    found in this capture.
     """
 
     device: str
@@ -48,6 +50,7 @@ class LookRequest:
     fit_basis: bool = False
     pose_id: int | None = None
     on_device: bool = False
+    sigma_scale: float = 1.0
 
 
 def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None, Capture]:
@@ -80,7 +83,8 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
         centre = region.centre
     else:
         centre = located + _success_offset(handles, device, skill)
-    sigma = request.sigma if request.sigma else handles["registry"].get(skill).search_sigma
+    sigma = request.sigma if request.sigma else \
+        np.asarray(handles["registry"].get(skill).search_sigma, float) * request.sigma_scale
     centre = _in_view(cloud, [centre, located, believed], sigma,
                       settings.max_reference_offset, device)
     allowed = region.near if region is not None and region.found else None

@@ -47,8 +47,7 @@ def run_tree(root: py_trees.behaviour.Behaviour, *, robot: Any = None, store: An
     context = context if context is not None else Context()
     tree = py_trees.trees.BehaviourTree(root)
     if models is None and store is not None:
-        from learning.models import SkillModels
-        models = SkillModels(store, (settings or Settings()).feature_space())
+        models = (settings or Settings()).models(store)
     tree.setup(robot=robot, store=store, models=models, registry=registry, home=home, rng=rng, trace=tracer,
                context=context, settings=settings or Settings())
     if tracer is not None:

@@ -48,6 +48,9 @@ class Settings:
     max_reference_offset: float = 0.15
     mode_weighting: str = "decision"
     execution_choice: str = "deepest"
+    deepest_margin: float = 0.5
+    explore_retry_every: int = 2
+    runtime_sigma_scale: float = 0.5
     converged_without_failure: int = 12
     features: Any = field(default_factory=_default_features)
     localize: bool = True
@@ -69,6 +72,26 @@ class Settings:
     prior_half: float = 10.0
     prior_min_per_class: int = 2
     prior_stores: tuple = ()
+    supersede_radius: float = 0.015
+    supersede_factor: float = 0.2
+    forget_radius: float = 0.0
+    training_window: int = 1000
+
+    def models(self, store: Any) -> Any:
+        """The classifiers of ``store`` as these settings describe them
+        (``learning.models.SkillModels``): the feature space, examples borrowed from the other
+        devices of each device's kind (``prior='auto'``: in ``store`` and ``prior_stores``),
+        newer labels superseding the older ones they contradict, the training window."""
+        from learning.models import SkillModels
+        from learning.priors import PriorSource
+        priors = None
+        if self.prior == "auto":
+            priors = PriorSource.from_paths(self.prior_stores, stores=[store])
+        return SkillModels(store, self.feature_space(), priors=priors,
+                           prior_weight=self.prior_weight, prior_half=self.prior_half,
+                           supersede_radius=self.supersede_radius,
+                           supersede_factor=self.supersede_factor,
+                           forget_radius=self.forget_radius, window=self.training_window)
 
     def feature_space(self) -> Any:
         """What the classifiers see of a candidate (``learning.models.FeatureSpace``)."""

@@ -119,12 +119,10 @@ def stand_in_handles(store_path: str | os.PathLike, *, seed: int = 0,
     ``registry`` (of ``skills``, by default :func:`scripted_pair`), ``home``, ``rng`` (seeded by
     ``seed``) and ``settings`` (40 candidates, 8 PCA components, small patch features).
     """
-    from learning.models import SkillModels
     pair = skills if skills is not None else scripted_pair()
     store = DeviceStore.open(store_path)
     settings = Settings(candidates_practice=40, candidates_runtime=40, pca_components=8,
                         features=PatchFeatures((9, 17), 5))
-    return dict(robot=WallRobot(), store=store,
-                models=SkillModels(store, settings.feature_space()),
+    return dict(robot=WallRobot(), store=store, models=settings.models(store),
                 registry=SkillRegistry.from_classes(pair), home=stand_in_home(),
                 rng=np.random.default_rng(seed), settings=settings)

@@ -59,19 +59,6 @@ def load_home(name_or_path: str) -> Any:
     return worlds.load_home(name_or_path)
 
 
-def make_models(store: Any, settings: Settings) -> Any:
-    """The classifiers of ``store`` as the settings describe them: the feature space and, with
-    ``prior='auto'``, examples borrowed from the other devices of each device's kind (in this
-    store and in ``settings.prior_stores``)."""
-    from learning.models import SkillModels
-    from learning.priors import PriorSource
-    priors = None
-    if settings.prior == "auto":
-        priors = PriorSource.from_paths(settings.prior_stores, stores=[store])
-    return SkillModels(store, settings.feature_space(), priors=priors,
-                       prior_weight=settings.prior_weight, prior_half=settings.prior_half)
-
-
 @dataclass
 class Session:
     """Everything a tree needs to run: robot, store, registry, home, rng, settings."""
@@ -92,7 +79,7 @@ class Session:
         """The classifiers fitted from ``store`` (a ``learning.models.SkillModels``, kept for the
         session so that a fit is reused until the examples change)."""
         if self._models is None or self._models.store is not self.store:
-            self._models = make_models(self.store, self.settings)
+            self._models = self.settings.models(self.store)
         return self._models
 
     def handles(self) -> dict[str, Any]:

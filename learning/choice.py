@@ -94,21 +94,25 @@ def _spanned_coordinates(p: np.ndarray, rel_tol: float = 1e-6) -> np.ndarray:
     return centred @ vt[keep].T
 
 
-def deepest_point(points: np.ndarray, decision: np.ndarray, *, tie: float = 0.001
-                  ) -> tuple[int, str]:
+def deepest_point(points: np.ndarray, decision: np.ndarray, *, tie: float = 0.001,
+                  margin: float = 0.0) -> tuple[int, str]:
     """Index of the candidate predicted to succeed that lies farthest from every candidate
     predicted to fail (the centre of the largest empty circle of the success region), and a
     reason. Execution noise and localisation error move the finger a few millimetres; this
     point has the most room for them. Candidates within ``tie`` metres of the deepest one are
-    told apart by their decision value. With no predicted failure among the candidates (no
-    boundary in view) or no predicted success, the largest decision value is taken."""
+    told apart by their decision value. ``margin`` > 0 counts candidates with a decision below it
+    as failures too (the uncertain rim of the region). With no predicted failure among the
+    candidates (no boundary in view) or no predicted success, the largest decision value is
+    taken."""
     from scipy.spatial import cKDTree
     points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     decision = np.asarray(decision, dtype=np.float64).reshape(-1)
     if len(points) == 0 or len(points) != len(decision):
         raise ValueError(f"deepest_point needs as many points as decision values (> 0); got "
                          f"{len(points)} and {len(decision)}")
-    positive = decision > 0
+    positive = decision > margin
+    if not positive.any():
+        positive = decision > 0
     best = int(np.argmax(decision))
     if not positive.any() or positive.all():
         what = "no candidate predicted to succeed" if not positive.any() else \

@@ -14,6 +14,7 @@ import numpy as np
 
 from learning.errors import StoreError
 from learning.priors import prior_weights
+from learning.recency import supersede_weights
 from learning.svm import BalancedSVM
 
 __all__ = ["SkillModels", "FeatureSpace", "FEATURE_MODES"]
@@ -82,11 +83,17 @@ class SkillModels:
     """
 
     def __init__(self, store: Any, space: FeatureSpace | None = None, *, priors: Any = None,
-                 prior_weight: float = 1.0, prior_half: float = 10.0):
+                 prior_weight: float = 1.0, prior_half: float = 10.0,
+                 supersede_radius: float = 0.0, supersede_factor: float = 0.2,
+                 forget_radius: float = 0.0, window: int = 0):
         self.store = store
         self.space = space or FeatureSpace()
         self.priors = priors if self.space.mode == "geometry" else None
         self.prior_weight, self.prior_half = float(prior_weight), float(prior_half)
+        self.supersede_radius, self.supersede_factor = float(supersede_radius), \
+            float(supersede_factor)
+        self.forget_radius = float(forget_radius)
+        self.window = int(window)
         self._cache: dict[tuple[str, str, int], tuple[tuple, BalancedSVM | None]] = {}
 
     def get(self, device: str, skill: str) -> BalancedSVM | None:
@@ -118,32 +125,25 @@ class SkillModels:
 
     def _fit(self, device: str, skill: str, drop: int = 0) -> BalancedSVM | None:
         record = self.store.skill_record(device, skill)
-        data = self.store.example_arrays(device, skill, usable_only=True)
-        X, y = data["features"], data["labels"]
         basis = None if record is None else record.basis
-        if basis is not None and len(X) and X.shape[1] != basis.n_features_in_:
-            raise StoreError(f"{self.store.path}: examples of {device}/{skill} have "
-                             f"{X.shape[1]} features but its PCA basis expects "
-                             f"{basis.n_features_in_}")
-        geometry = data["points"] - data["references"]
-        if self.space.uses_geometry:        # examples without a located reference cannot count
-            keep = np.all(np.isfinite(geometry), axis=1)
-            X, y, geometry = X[keep], y[keep], geometry[keep]
+        raw, geometry, y, origins = self._own_examples(device, skill, basis)
         if drop:
-            X, y, geometry = X[:-drop], y[:-drop], geometry[:-drop]
-        weights = None
+            raw = None if raw is None else raw[:-drop]
+            geometry, y, origins = geometry[:-drop], y[:-drop], origins[:-drop]
+        weights = supersede_weights(geometry, y, radius=self.supersede_radius,
+                                    factor=self.supersede_factor,
+                                    forget_radius=self.forget_radius,
+                                    superseding=origins == "runtime") \
+            if self.space.uses_geometry else np.ones(len(y))
         borrowed = self.borrowed(device, skill)
         if len(borrowed):
-            X = self.space.transform(None, np.vstack([geometry, borrowed.geometry]), basis)
+            geometry = np.vstack([geometry, borrowed.geometry])
             y = np.concatenate([y, borrowed.labels])
-            weights = np.concatenate([np.ones(len(geometry)), prior_weights(
-                len(borrowed), len(geometry), weight=self.prior_weight, half=self.prior_half)])
-        elif not 0 < int(y.sum()) < len(y):
-            return None
-        else:
-            X = self.space.transform(X, geometry, basis)
+            weights = np.concatenate([weights, prior_weights(
+                len(borrowed), len(weights), weight=self.prior_weight, half=self.prior_half)])
         if not 0 < int(y.sum()) < len(y):
             return None
+        X = self.space.transform(raw, geometry, basis)
         hyperparams = dict(record.hyperparams) if record is not None else {}
         hyperparams.update(self.space.svm_overrides())
         try:
@@ -151,7 +151,34 @@ class SkillModels:
         except TypeError as e:
             raise StoreError(f"{self.store.path}: stored hyperparameters of {device}/{skill} "
                              f"{hyperparams} do not fit BalancedSVM: {e}") from e
-        return svm.fit(X, y, sample_weight=weights)
+        return svm.fit(X, y, sample_weight=None if np.all(weights == 1.0) else weights)
+
+    def _own_examples(self, device: str, skill: str, basis
+                      ) -> tuple[np.ndarray | None, np.ndarray, np.ndarray, np.ndarray]:
+        """The device's own usable examples, in time order and at most the newest ``window``:
+        raw features (None when the space does not look at them), geometry (n, 3; only those
+        with a located reference when the space needs geometry), labels and origins."""
+        if self.space.mode == "geometry":      # the features are not needed: a light query
+            points, references, y, origins = self.store.example_places(device, skill)
+            raw = None
+        else:
+            data = self.store.example_arrays(device, skill, usable_only=True)
+            raw, y = data["features"], data["labels"]
+            points, references, origins = data["points"], data["references"], data["origins"]
+            if basis is not None and len(raw) and raw.shape[1] != basis.n_features_in_:
+                raise StoreError(f"{self.store.path}: examples of {device}/{skill} have "
+                                 f"{raw.shape[1]} features but its PCA basis expects "
+                                 f"{basis.n_features_in_}")
+        geometry = points - references
+        if self.space.uses_geometry:        # examples without a located reference cannot count
+            keep = np.all(np.isfinite(geometry), axis=1)
+            geometry, y, origins = geometry[keep], y[keep], origins[keep]
+            raw = None if raw is None else raw[keep]
+        if self.window and len(y) > self.window:
+            geometry, y, origins = geometry[-self.window:], y[-self.window:], \
+                origins[-self.window:]
+            raw = None if raw is None else raw[-self.window:]
+        return raw, geometry, y, origins
 
     def borrowed(self, device: str, skill: str):
         """The examples borrowed from other devices of this device's kind (none without a

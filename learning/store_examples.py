@@ -184,12 +184,21 @@ class ExampleQueries:
                           ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Where each usable example of (device, skill) was tried: points (n, 3), the located
         references (n, 3; NaN where none) and labels (n,), without loading the features."""
-        rows = self._read("SELECT x, y, z, rx, ry, rz, label FROM examples WHERE device = ? "
-                          "AND skill = ? AND status = 'ok' ORDER BY id", (device, skill))
+        points, references, labels, _ = self.example_places(device, skill)
+        return points, references, labels
+
+    def example_places(self, device: str, skill: str
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`example_positions` and each example's origin ('tour', 'practice', …)."""
+        rows = self._read("SELECT x, y, z, rx, ry, rz, label, origin FROM examples WHERE "
+                          "device = ? AND skill = ? AND status = 'ok' ORDER BY id",
+                          (device, skill))
         if not rows:
-            return np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0, np.int64)
-        a = np.array([[_NAN if v is None else v for v in r] for r in rows], dtype=np.float64)
-        return a[:, :3], a[:, 3:6], a[:, 6].astype(np.int64)
+            return (np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0, np.int64),
+                    np.zeros(0, dtype=object))
+        a = np.array([[_NAN if v is None else v for v in r[:7]] for r in rows], dtype=np.float64)
+        return (a[:, :3], a[:, 3:6], a[:, 6].astype(np.int64),
+                np.array([r[7] for r in rows], dtype=object))
 
     def state_key(self, device: str, skill: str) -> tuple:
         """Changes whenever what a classifier of (device, skill) learns from changes:

@@ -40,6 +40,15 @@ def _trace_path(cfg: EvalConfig, out: Path, home: str, device: str, part: str) -
     return path
 
 
+def _trace_dir(cfg: EvalConfig, out: Path, home: str, device: str) -> Path | None:
+    """The folder of a device's trial traces (None: no traces)."""
+    if not cfg.traces:
+        return None
+    path = Path(out) / "traces" / f"{home}__{device}__trials"
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
 def result_path(out: Path, home: str, device: str) -> Path:
     return Path(out) / "results" / f"{home}__{device}.json"
 
@@ -71,11 +80,15 @@ def _sibling(session, store):
                    settings=session.settings, world=session.world, robot=session.robot)
 
 
-def _trials(session, plan, *, kind, pair, tries, method, log) -> list[dict]:
+def _trials(session, plan, *, kind, pair, tries, method, log, traces: Path | None = None
+            ) -> list[dict]:
     from executive.evaluation.trials import run_trial
     out = []
     for spec in plan:
-        r = run_trial(session, spec, kind=kind, pair=pair, tries=tries, method=method)
+        trace = None if traces is None else \
+            traces / f"{method}__{spec.skill.replace('.', '_')}__{spec.index}.jsonl"
+        r = run_trial(session, spec, kind=kind, pair=pair, tries=tries, method=method,
+                      trace=trace)
         out.append(r.to_dict())
         log(f"{method}: {spec.skill} trial {spec.index + 1} "
             f"{'succeeded' if r.success else 'FAILED'} after {r.tries} tr"
@@ -215,7 +228,8 @@ def _evaluate_device(home: str, device: str, cfg_dict: dict, out: str) -> dict:
                            n_poses)
         t = time.perf_counter()
         result["trials"] = {"active": _trials(session, plan, kind=kind, pair=pair,
-                                              tries=cfg.max_tries, method="active", log=log)}
+                                              tries=cfg.max_tries, method="active", log=log,
+                                              traces=_trace_dir(cfg, out, home_name, device))}
         result["timing"]["trials_s"] = time.perf_counter() - t
 
         if "open_loop" in cfg.baselines:

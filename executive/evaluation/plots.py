@@ -39,7 +39,7 @@ def plot_tries(path: str | Path, histograms: dict[str, dict[str, int]], max_trie
     """Grouped bars: trials that succeeded on the 1st, 2nd, … try, or failed, per method."""
     import numpy as np
     plt = _pyplot()
-    columns = [str(k) for k in range(1, max_tries + 1)] + ["failed"]
+    columns = [str(k) for k in range(1, max_tries + 1)] + ["later", "failed"]
     fig, ax = plt.subplots(figsize=(6.4, 3.4))
     width = 0.8 / max(1, len(histograms))
     x = np.arange(len(columns))
@@ -47,7 +47,7 @@ def plot_tries(path: str | Path, histograms: dict[str, dict[str, int]], max_trie
         heights = [hist.get(c, 0) for c in columns]
         bars = ax.bar(x + (k - (len(histograms) - 1) / 2) * width, heights, width, label=name)
         ax.bar_label(bars, fontsize=7, padding=1)
-    ax.set_xticks(x, [f"try {c}" if c != "failed" else c for c in columns])
+    ax.set_xticks(x, [c if c in ("later", "failed") else f"try {c}" for c in columns])
     ax.set_ylabel("trials")
     ax.set_title("test trials by the try that succeeded", fontsize=10)
     ax.legend(fontsize=8)

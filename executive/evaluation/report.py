@@ -37,8 +37,8 @@ def _table1(results) -> list[str]:
 
 def _table2(results, max_tries: int) -> list[str]:
     s = summarise(results)
-    cols = [str(k) for k in range(1, max_tries + 1)]
-    lines = ["| method | trials | " + " | ".join(f"try {c}" for c in cols) +
+    cols = [str(k) for k in range(1, max_tries + 1)] + ["later"]
+    lines = ["| method | trials | " + " | ".join(_column(c) for c in cols) +
              " | failed | first try | within two | verdict ≠ true state |",
              "|---|---|" + "---|" * (len(cols) + 4)]
     for method, m in s["methods"].items():
@@ -54,7 +54,7 @@ def _table2(results, max_tries: int) -> list[str]:
                  f" | 0 | {_pct(PAPER['first_try'], PAPER['trials'])} | "
                  f"{_pct(PAPER['within_two'], PAPER['trials'])} | |")
     lines += ["", "Per skill (active learner):", "",
-              "| home | device | skill | trials | " + " | ".join(f"try {c}" for c in cols) +
+              "| home | device | skill | trials | " + " | ".join(_column(c) for c in cols) +
               " | failed |", "|---|---|---|---|" + "---|" * (len(cols) + 1)]
     for r in results:
         for skill in r["pair"]:
@@ -63,6 +63,10 @@ def _table2(results, max_tries: int) -> list[str]:
             lines.append(f"| {r['home']} | {r['device']} | {skill} | {len(runs)} | " +
                          " | ".join(str(h[c]) for c in cols) + f" | {h['failed']} |")
     return lines
+
+
+def _column(key: str) -> str:
+    return "later" if key == "later" else f"try {key}"
 
 
 def _num(value, digits: int) -> str:

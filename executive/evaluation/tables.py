@@ -28,11 +28,15 @@ def table1_rows(results: list[dict]) -> list[dict]:
 
 
 def tries_histogram(runs: list[dict], max_tries: int) -> dict[str, int]:
-    """Trials by the try that succeeded ('1', '2', …) and 'failed'."""
+    """Trials by the try that succeeded ('1', '2', … ``max_tries``; 'later': after a belief
+    check found the device in the other state and the tries began again) and 'failed'."""
     hist = {str(k): 0 for k in range(1, max_tries + 1)}
-    hist["failed"] = 0
+    hist["later"] = hist["failed"] = 0
     for run in runs:
-        hist[str(run["tries"]) if run["success"] else "failed"] += 1
+        if not run["success"]:
+            hist["failed"] += 1
+        else:
+            hist[str(run["tries"]) if run["tries"] <= max_tries else "later"] += 1
     return hist
 
 

@@ -73,13 +73,14 @@ def prepare(session, spec: TrialSpec, kind: str, pair) -> None:
 
 
 def run_trial(session, spec: TrialSpec, *, kind: str, pair, tries: int, method: str,
-              keep: bool = False) -> TrialResult:
+              keep: bool = False, trace=None) -> TrialResult:
     """One trial with the learned classifier (``operate``: mode of the positives, retry);
-    its data is discarded afterwards unless ``keep``."""
+    its data is discarded afterwards unless ``keep``; ``trace``: a file for its trace."""
     from executive.api import operate
     try:
         prepare(session, spec, kind, pair)
-        result = operate(session, spec.device, spec.skill, tries=tries, tag=spec.tag)
+        result = operate(session, spec.device, spec.skill, tries=tries, tag=spec.tag,
+                         trace=trace)
         success, n, reason = bool(result.success), int(result.tries), result.reason
     except RobotError as exc:           # a fault (e.g. no path) is a failed trial, not the end
         success, n, reason = False, 0, f"fault: {exc}"

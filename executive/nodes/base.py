@@ -69,10 +69,9 @@ class ExecutiveNode(py_trees.behaviour.Behaviour):
         """The classifiers fitted from the store's examples (``learning.models.SkillModels``)."""
         models = self.handles.get("models")
         if models is None and self.store is not None:
-            from learning.models import SkillModels
-            settings = self.handles.get("settings")
-            space = settings.feature_space() if settings is not None else None
-            models = self.handles["models"] = SkillModels(self.store, space)
+            from executive.settings import Settings
+            settings = self.handles.get("settings") or Settings()
+            models = self.handles["models"] = settings.models(self.store)
         return models
 
     def update(self) -> Status:

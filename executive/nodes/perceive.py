@@ -55,6 +55,8 @@ class Perceive(GeneratorNode):
                                               sigma=self.config["sigma"] or None,
                                               fit_basis=self.config["fit_basis"],
                                               pose_id=pose_id,
+                                              sigma_scale=settings.runtime_sigma_scale
+                                              if purpose == "runtime" else 1.0,
                                               on_device=purpose == "tour"
                                               and settings.tour_on_device))
 

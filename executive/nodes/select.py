@@ -18,9 +18,24 @@ def execution_point(settings, points: np.ndarray, decision: np.ndarray) -> tuple
     paper's density mode of the positives (``"kde"``, weighted as ``mode_weighting`` says)."""
     from learning.choice import choose_point, deepest_point
     if settings.execution_choice == "deepest":
-        return deepest_point(points, decision)
+        return deepest_point(points, decision, margin=settings.deepest_margin)
     weighting = settings.mode_weighting
     return choose_point(points, decision, weights=None if weighting == "none" else weighting)
+
+
+def boundary_away_from(points: np.ndarray, failed: np.ndarray, decision: np.ndarray,
+                       spacing: float, band: float = 0.5) -> tuple[int, str]:
+    """Where to look when the classifier keeps being wrong: of the candidates near the
+    decision boundary (|decision| < ``band``; the closest ones if none is), the one farthest
+    from the points that failed, on the other side of the success region from them."""
+    from scipy.spatial import cKDTree
+    gaps = cKDTree(np.asarray(failed, float)).query(np.asarray(points, float), k=1)[0]
+    near = np.flatnonzero(np.abs(decision) < band)
+    if near.size == 0:
+        near = np.argsort(np.abs(decision))[:max(1, len(points) // 20)]
+    best = int(near[np.argmax(gaps[near])])
+    return best, (f"exploring: near the boundary (|d| = {abs(decision[best]):.3f}), "
+                  f"{gaps[best] * 100:.1f} cm from the points that failed")
 
 
 class SelectPoint(ExecutiveNode):
@@ -65,7 +80,7 @@ class SelectPoint(ExecutiveNode):
         if capture.features is None or (model is None and strategy == "mode"):
             choice, reason = self._without_model(strategy, capture, untried)
         elif strategy == "mode":
-            choice, reason = self._mode(model, capture, untried)
+            choice, reason = self._mode(model, capture, untried, state)
         else:
             choice, reason = self._learning(strategy, model, capture, untried, state)
             if choice is None:
@@ -82,9 +97,19 @@ class SelectPoint(ExecutiveNode):
         rng = self.handles["rng"]
         return untried[int(rng.integers(untried.size))], "no classifier yet: random candidate"
 
-    def _mode(self, model, capture, untried):
+    def _mode(self, model, capture, untried, state=None):
         decision = np.asarray(model.decision_function(capture.features[untried]))
-        i, reason = execution_point(self.handles["settings"], capture.points[untried], decision)
+        settings = self.handles["settings"]
+        attempt = 1 + (state.tries if state is not None else 0)
+        every = settings.explore_retry_every
+        if every and attempt > 2 and attempt % every == 1 and state.tried:
+            # the classifier has been wrong twice here: the world may have changed, look
+            # where it is unsure, away from the points that just failed
+            i, reason = boundary_away_from(capture.points[untried],
+                                           capture.points[sorted(state.tried)], decision,
+                                           settings.explore_spacing)
+            return untried[int(i)], f"try {attempt}: {reason}"
+        i, reason = execution_point(settings, capture.points[untried], decision)
         return untried[int(i)], reason
 
     def _learning(self, strategy, model, capture, untried, state):

@@ -142,8 +142,8 @@ class DrawerClose(_Drawer):
               0.05, 0.4),
         Param("contact_gap", float, 0.1, "contact may drop out this long and still count as "
               "staying in contact (s)", 0.0, 1.0),
-        Param("probe", float, 0.02, "after a push that ran its whole way, how far a slow probe "
-              "pushes on to feel the closed drawer (m)", 0.005, 0.05),
+        Param("probe", float, 0.03, "after a push that ran its whole way, how far a slow probe "
+              "pushes on to feel the closed drawer (m)", 0.005, 0.08),
     )
     closed_for_reach = True
 
@@ -165,8 +165,9 @@ class DrawerClose(_Drawer):
             track["x"] = x
             return "blocked" if track["still"] >= 6 else None
 
-        target = before.tool_position + _reachable_push(robot, before.tool_position,
-                                                        cfg["push_distance"]) * FORWARD
+        # keep the arm's last centimetres for the probe: a drawer that closes there is felt
+        reach = _reachable_push(robot, before.tool_position, cfg["push_distance"] + cfg["probe"])
+        target = before.tool_position + max(reach - cfg["probe"], 0.5 * reach) * FORWARD
         ended = yield from watch(robot.move_tool(target, speed=cfg["pull_speed"]), budget,
                                  pushing)
         stopped = getattr(ended, "reason", "") == "blocked"
