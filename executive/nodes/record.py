@@ -33,6 +33,12 @@ class Record(ExecutiveNode):
             return self.fail("nothing to record: no outcome for a selected candidate")
         if chosen in state.tried:
             return self.succeed(f"candidate {chosen} already recorded")
+        if getattr(outcome, "refused", False):
+            # nothing was tried: no label (a safe zone placed from a poor pose belief must not
+            # teach the learner that the device fails where it was never touched)
+            state.tried.add(chosen)
+            return self.succeed(f"candidate {chosen} was refused before any motion: not a "
+                                f"label ({outcome.reason})")
         example = Example(
             features=np.asarray(capture.raw_features[chosen], np.float32),
             label=bool(outcome.success),
