@@ -69,8 +69,8 @@ class Settings:
     strategy_options: dict = field(default_factory=dict)
     prior: str = "auto"
     prior_weight: float = 1.0
-    prior_half: float = 10.0
-    prior_min_per_class: int = 2
+    prior_half: float = 20.0
+    prior_min_per_class: int = 1
     prior_stores: tuple = ()
     supersede_radius: float = 0.015
     supersede_factor: float = 0.2

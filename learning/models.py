@@ -127,7 +127,8 @@ class SkillModels:
         record = self.store.skill_record(device, skill)
         basis = None if record is None else record.basis
         raw, geometry, y, origins = self._own_examples(device, skill, basis)
-        if drop:
+        n_own = len(y)              # the borrowed examples' weight follows all own labels, so
+        if drop:                    # that the classifier of k labels ago differs by them only
             raw = None if raw is None else raw[:-drop]
             geometry, y, origins = geometry[:-drop], y[:-drop], origins[:-drop]
         weights = supersede_weights(geometry, y, radius=self.supersede_radius,
@@ -140,7 +141,7 @@ class SkillModels:
             geometry = np.vstack([geometry, borrowed.geometry])
             y = np.concatenate([y, borrowed.labels])
             weights = np.concatenate([weights, prior_weights(
-                len(borrowed), len(weights), weight=self.prior_weight, half=self.prior_half)])
+                len(borrowed), n_own, weight=self.prior_weight, half=self.prior_half)])
         if not 0 < int(y.sum()) < len(y):
             return None
         X = self.space.transform(raw, geometry, basis)
