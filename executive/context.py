@@ -26,7 +26,7 @@ class Capture:
     reference: np.ndarray            # (3,) base frame: where candidates were sampled around
     indices: np.ndarray              # (M,) cloud indices of the candidates, in draw order
     raw_features: np.ndarray         # (M, D) patch features
-    features: np.ndarray | None      # (M, d) PCA-projected; None until a basis exists
+    features: np.ndarray | None      # (M, d) as the classifier sees them; None before a basis
     pose_id: int | None = None       # the practice pose this capture was taken from, if any
     located: np.ndarray | None = None    # (3,) the device's reference point in this capture
     located_score: float | None = None   # correlation of the landmark match (None: not found)

@@ -71,6 +71,10 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
     from perception.cloud import RegisteredCloud
     frame = robot.capture()
     cloud = RegisteredCloud.from_frame(frame)
+    nearest = float(np.linalg.norm(cloud.points[cloud.nearest(believed)] - believed))
+    if nearest > 2 * settings.max_reference_offset:     # no landmark search can help
+        raise PerceptionError(f"device '{device}' is out of view: the nearest point of the "
+                              f"cloud is {nearest:.2f} m from its reference")
     located, score, shift = _locate(store, settings, device, skill, frame, cloud, believed,
                                     handles["rng"])
     region = None

@@ -56,12 +56,15 @@ def test_table2_counts_every_planned_trial_once(small_run):
         cells = [c.strip() for c in line.strip("|").split("|")]
         methods[cells[0]] = cells
     assert {"active", "random", "open loop (hint)", "open loop (tour)"} <= set(methods)
+    columns = [c.strip() for c in header.strip("|").split("|")]
+    counted = columns.index("failed") + 1                      # try 1, try 2, later, failed
+    assert columns[2:counted] == ["try 1", "try 2", "later", "failed"]
     for name, cells in methods.items():
         trials = int(cells[1])
-        assert sum(int(c) for c in cells[2:5]) == trials        # try 1, try 2, failed
+        assert sum(int(c) for c in cells[2:counted]) == trials
         if name != "**paper**":
             assert trials == 2
-            first = int(re.match(r"(\d+)/", cells[5]).group(1))
+            first = int(re.match(r"(\d+)/", cells[counted]).group(1))
             assert first == int(cells[2])
 
 
@@ -102,7 +105,9 @@ def test_recovery_count_and_histogram():
     assert trials_to_recover([False, True] * 6, 10) is None
     runs = [{"success": True, "tries": 1}, {"success": True, "tries": 2},
             {"success": False, "tries": 3}]
-    assert tries_histogram(runs, 3) == {"1": 1, "2": 1, "3": 0, "failed": 1}
+    assert tries_histogram(runs, 3) == {"1": 1, "2": 1, "3": 0, "later": 0, "failed": 1}
+    runs.append({"success": True, "tries": 5})       # after a belief check began them again
+    assert tries_histogram(runs, 3)["later"] == 1
 
 
 class _Arm:

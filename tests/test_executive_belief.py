@@ -98,7 +98,7 @@ def test_a_flip_behind_the_robots_back_is_noticed_and_kept_out_of_the_svm(home):
     assert all(ready for e, ready in made if e.usable and not e.label)
     store = home.handles["store"]
     for skill in (ON, OFF):
-        X, y = store.example_arrays(DEVICE, skill)
+        y = store.example_arrays(DEVICE, skill)["labels"]
         assert len(y) == sum(1 for e, _ in made if e.usable and e.id in
                              {x.id for x in store.examples(DEVICE, skill)})
     marked = {e.id for e, _ in made if e.status == "wrong_state"}

@@ -56,7 +56,7 @@ def test_a_flip_mid_training_is_noticed_and_never_trained_on(session, monkeypatc
     wrong_before_recovery = next(i for i, (e, ready) in enumerate(after) if ready and e.label)
     assert wrong_before_recovery <= BELIEF_STREAK[1] + BELIEF_CHECK_TRIES + 1
     for skill in (ON, OFF):
-        X, y = store.example_arrays(DEVICE, skill)
+        y = store.example_arrays(DEVICE, skill)["labels"]
         usable = [e for e in store.examples(DEVICE, skill) if e.usable]
         assert len(y) == len(usable) and list(y) == [int(e.label) for e in usable]
     assert any(e.usable and e.label for e, _ in after[wrong_before_recovery + 1:])  # learning on

@@ -90,7 +90,9 @@ def test_perceive_samples_candidates_and_fits_the_basis(world):
     calls = [c.method for c in world["robot"].calls if c.method in
              ("move_tool_home", "look_at", "capture")]
     assert calls == ["move_tool_home", "look_at", "capture"]
-    assert len(state.capture.indices) == 40 and state.capture.features.shape == (40, 8)
+    # the default classifier sees geometry: where each candidate lies relative to the reference
+    assert len(state.capture.indices) == 40 and state.capture.features.shape == (40, 3)
+    assert state.capture.raw_features.shape[0] == 40
     record = world["store"].skill_record(DEVICE, OFF)
     assert record is not None and record.basis is not None     # shared with the complement
 

@@ -33,15 +33,16 @@ def test_marking_keeps_the_failures_but_counts_and_fits_without_them(tmp_path):
         assert store.state_key("d", ON) != key
         assert store.counts("d", ON) == (2, 1)
         assert store.label_balance("d", ON) == {"positive": 1, "negative": 2, "wrong_state": 3}
-        X, y = store.example_arrays("d", ON)
+        usable = store.example_arrays("d", ON)
+        X, y = usable["features"], usable["labels"]
         assert len(y) == 3 and list(y) == [1, 0, 0]
-        assert len(store.example_arrays("d", ON, usable_only=False)[1]) == 6
+        assert len(store.example_arrays("d", ON, usable_only=False)["labels"]) == 6
         by_id = {e.id: e for e in store.examples("d", ON)}
         assert [by_id[i].status for i in wrong] == ["wrong_state"] * 3
         assert by_id[first].usable and by_id[later].usable
         assert [e.id for e in store.examples("d", ON, status="wrong_state")] == wrong
         after = models.get("d", ON)
-        everything = store.example_arrays("d", ON, usable_only=False)[0]
+        everything = store.example_arrays("d", ON, usable_only=False)["features"]
         usable_fit = BalancedSVM().fit(X, y)                 # the 3 usable examples only
         assert after is not before
         assert np.allclose(after.decision_function(everything),

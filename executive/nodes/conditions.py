@@ -157,8 +157,9 @@ class WrongStateSuspected(ExecutiveNode):
     believes (a person flipped the switch, a crash rolled the home back): it has failed so many
     times in a row since the robot last learned the device's state that its own success rate
     on the device makes that unlikely (between ``streak`` and ``most`` failures; a skill that
-    rarely succeeds needs a longer streak), although it has succeeded there before. Its
-    complement should then be tried once to find out."""
+    rarely succeeds needs a longer streak), although it has succeeded there before, and the
+    tries since the last capture touched the device (a refused target or a raising plugin says
+    nothing about its state). Its complement should then be tried once to find out."""
 
     kind = "wrong_state_suspected"
     summary = "SUCCESS if the skill's recent failures in a row suggest a wrong belief."
@@ -173,6 +174,10 @@ class WrongStateSuspected(ExecutiveNode):
         device, skill = self.config["device"], self.config["skill"]
         if _complement(self.store, device, skill) == skill:
             return self.fail(f"belief kept: '{skill}' is its own complement")
+        state = self.context.state(device, skill)
+        if not state.labels:
+            return self.fail(f"belief kept: no try of '{skill}' since the last capture touched "
+                             f"the device (refused, raised or none)")
         negatives, positives = self.store.counts(device, skill)
         if positives == 0:
             return self.fail(f"belief kept: '{skill}' has never succeeded on '{device}', so its "

@@ -142,7 +142,8 @@ def test_capture_refuses_an_image_size_the_store_does_not_expect(standin):
 def test_gripper_closes_and_opens_through_its_action(robot, standin):
     """GripperCommand: closed reads ≈ 0 m, open ≈ 0.08 m (joint 0.04 × scale 2)."""
     assert drive(robot.set_gripper(True)).reached
-    assert robot.gripper_opening() == pytest.approx(0.0, abs=1e-3)
+    # the joint state topic may trail the action's result by one message
+    assert wait_for(lambda: abs(robot.gripper_opening()) < 1e-3)
     assert drive(robot.set_gripper(False)).reached
     assert wait_for(lambda: abs(robot.gripper_opening() - 0.08) < 1e-3)
     goals = [g for g in standin.ops("send_action_goal") if "gripper" in g["action"]]
