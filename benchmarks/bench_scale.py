@@ -6,9 +6,9 @@ example with its located reference, as the executive records them) — 100, 1,00
 them. After each label the executive refits the skill's classifier (:class:`learning.models.
 SkillModels`, reading the store) and, when it acts, evaluates it on the capture's candidates
 and picks the deepest predicted success (:func:`learning.choice.deepest_point`). Both are
-timed with the training window off (every example) and at the default window (the newest
-1,000), and compared with one render of the home's head camera at the run's image size,
-measured in the same process.
+timed with the training window off (every example), at 1,000 and at the default 400 (the
+newest 200 successes and 200 failures), and compared with one render of the home's head
+camera at the run's image size, measured in the same process.
 """
 from __future__ import annotations
 
@@ -64,7 +64,7 @@ def label_cost_ms(store, candidates: int, window: int, rng: np.random.Generator,
     return {"fit": statistics.median(fits), "decision": statistics.median(decisions)}
 
 
-def run(sizes=SIZES, windows=(0, 1000), candidates: int = 300, image_size=(320, 240),
+def run(sizes=SIZES, windows=(0, 1000, 400), candidates: int = 300, image_size=(320, 240),
         home: str = "aware_home", repeats: int = 5, seed: int = 0) -> dict:
     """Cost per label for every store size and window, and the render it is compared with."""
     from benchmarks.bench_world import render_ms

@@ -24,13 +24,12 @@ from executive.runner import RunResult, run_tree
 from executive.subtrees import BuildEnv, operate as operate_tree, tour as tour_tree
 from executive.subtrees import training as training_tree
 from executive.tracing import Tracer
-from executive.nodes.select import STRATEGIES
 from homeskills.errors import ConfigError, HomeskillsError
 from skills.errors import RobotError
 from skills.params import did_you_mean
 
-__all__ = ["OperateResult", "DeviceProgress", "tour", "train", "operate", "run_file",
-           "progress", "tour_devices"]
+__all__ = ["OperateResult", "DeviceProgress", "tour", "train", "check_strategy", "operate",
+           "run_file", "progress", "tour_devices"]
 
 
 @dataclass
@@ -139,17 +138,26 @@ def _tour_one(session, env: BuildEnv, name: str, max_attempts: int,
     return progress(session, name)
 
 
+def check_strategy(strategy: str | None) -> None:
+    """ConfigError unless ``strategy`` is None or a registered query strategy."""
+    from executive.querying import learning_strategy_names
+    names = learning_strategy_names()
+    if strategy is not None and strategy not in names:
+        raise ConfigError(f"unknown strategy '{strategy}' (registered: {', '.join(names)})"
+                          f"{did_you_mean(strategy, names)}")
+
+
 def train(session, device: str | None = None, *, max_visits: int = 100,
           labels: int | None = None, strategy: str | None = None,
           trace: str | Path | Tracer | None = None,
           on_visit: Callable[[DeviceProgress], None] | None = None) -> list[DeviceProgress]:
     """Practise each device (or one) until its poses converge or ``max_visits`` visits.
 
-    Resumable: convergence and examples live in the store. ``strategy`` (active / closest /
-    random) replaces active learning, for baselines. ``on_visit`` is called after each visit.
+    Resumable: convergence and examples live in the store. ``strategy`` (any registered query
+    strategy: ``homeskills plugins strategies``) replaces active learning, e.g. for baselines.
+    ``on_visit`` is called after each visit.
     """
-    if strategy is not None and strategy not in STRATEGIES[:3]:
-        raise ConfigError(f"unknown strategy '{strategy}'{did_you_mean(strategy, STRATEGIES[:3])}")
+    check_strategy(strategy)
     env = BuildEnv(session.home, session.registry)
     labels = labels or session.settings.labels_per_visit
     with _tracing(session, trace) as tracer:

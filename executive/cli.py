@@ -103,7 +103,19 @@ def parser(prog: str, description: str, *, world: bool = True) -> argparse.Argum
                        help="camera image size (default 640x480)")
         p.add_argument("--candidates", type=int, default=None,
                        help="candidates per capture (default: 3000 practising, 1500 running)")
+        add_method_options(p)
         add_robot_options(p)
+    return p
+
+
+def add_method_options(p: argparse.ArgumentParser) -> argparse.ArgumentParser:
+    """``--prior auto|none`` and ``--set NAME=VALUE``: the method's settings
+    (``executive.settings.Settings``; docs/method.md)."""
+    p.add_argument("--prior", choices=("auto", "none"), default=None,
+                   help="borrow examples from the other devices of a device's kind (default: "
+                        "auto)")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                   help="a setting of the method (repeatable), e.g. --set localize=false")
     return p
 
 
@@ -169,9 +181,12 @@ def tracer_from_args(args, session, *, verb: str, argv: list[str] | None = None)
 
 def open_from_args(args, *, simulate: bool = True, home=None):
     """A Session from the common options (``home``: the home, when already loaded)."""
-    from executive.settings import Settings
+    from executive.settings import Settings, parse_overrides
     from executive.wiring import open_session
-    settings = Settings.for_image(args.image_size[0])
+    overrides = parse_overrides(getattr(args, "set", None) or [])
+    if getattr(args, "prior", None):
+        overrides["prior"] = args.prior
+    settings = Settings.for_image(args.image_size[0], **overrides)
     if args.candidates:
         settings.candidates_practice = settings.candidates_runtime = args.candidates
     return open_session(args.world if home is None else home, args.store, seed=args.seed,

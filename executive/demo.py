@@ -2,9 +2,10 @@
 
 Home tour, autonomous practice and the evaluation (test trials with retry, baselines, learning
 curves, lifelong adaptation, pictures) of every device of ``aware_home``, two devices at a time,
-with settings that finish in well under 15 minutes on 2 cores. Prints where the report and the
-(fresh) stores are, and a five-line summary. The full-size run is ``python -m
-executive.evaluate``.
+then every device learned once more from a fresh store that borrows the examples of the *other*
+devices of its kind (cross-device priors), with settings that finish in under 15 minutes on 2
+cores. Prints where the report and the (fresh) stores are, a summary and the priors table. The
+full-size run is ``python -m executive.evaluate``.
 """
 from __future__ import annotations
 
@@ -16,11 +17,16 @@ from pathlib import Path
 
 from executive.cli import guard
 
-__all__ = ["main", "DEMO_ARGS"]
+__all__ = ["main", "DEMO_ARGS", "PRIOR_ARGS", "priors_table"]
 
 DEMO_ARGS = ["--image-size", "320x240", "--candidates", "600", "--runtime-candidates", "300",
              "--trials", "10", "--max-visits", "60", "--heldout", "2x30", "--adapt-trials", "10"]
 """The evaluation options of the demo (measured to fit the 15-minute budget; BENCHMARKS.md)."""
+
+PRIOR_ARGS = ["--image-size", "320x240", "--candidates", "600", "--runtime-candidates", "300",
+              "--trials", "5", "--max-visits", "60", "--heldout", "0x0", "--adapt-trials", "0",
+              "--baselines", "none", "--no-pictures"]
+"""The priors pass: learning and test trials only."""
 
 
 @guard
@@ -45,10 +51,46 @@ def main(argv: list[str] | None = None) -> int:
     code = evaluate(["--world", args.world, "--out", str(out), "--jobs", str(args.jobs),
                      "--seed", str(args.seed), *DEMO_ARGS])
     if code == 0:
+        print("priors: every device again from a fresh store, borrowing from the others of "
+              "its kind …", flush=True)
+        shutil.rmtree(out / "priors", ignore_errors=True)
+        code = evaluate(["--world", args.world, "--out", str(out / "priors"), "--jobs",
+                         str(args.jobs), "--seed", str(args.seed), "--prior-from", str(out),
+                         *PRIOR_ARGS])
+        if code == 0:
+            print("\n".join(priors_table(out, out / "priors")))
+    if code == 0:
         _record(args.world, out, args.seed)
     print(f"demo wall time: {time.perf_counter() - t0:.0f} s; stores: "
           f"{(out / 'stores').resolve()}")
     return code
+
+
+def priors_table(scratch: Path, borrowed: Path) -> list[str]:
+    """Per skill: examples to converge from scratch and with the other devices' examples
+    borrowed, and first-try success with them (two evaluations' results folders)."""
+    import json
+    lines = ["| device | skill | examples, from scratch | examples, with priors | "
+             "first try, with priors |", "|---|---|---|---|---|"]
+    totals = []
+    for path in sorted((borrowed / "results").glob("*.json")):
+        with_prior = json.loads(path.read_text())
+        own = scratch / "results" / path.name
+        if with_prior.get("error") or not own.exists():
+            continue
+        alone = json.loads(own.read_text())
+        for skill in with_prior["pair"]:
+            a, b = alone["table1"][skill]["total"], with_prior["table1"][skill]["total"]
+            runs = [t for t in with_prior["trials"].get("active", []) if t["skill"] == skill]
+            first = sum(1 for t in runs if t["success"] and t["tries"] == 1)
+            lines.append(f"| {with_prior['device']} | {skill} | {a} | {b} | "
+                         f"{first}/{len(runs)} |")
+            totals.append((a, b))
+    if totals:
+        import statistics
+        lines.append(f"| **median** | | {statistics.median(a for a, _ in totals)} | "
+                     f"{statistics.median(b for _, b in totals)} | |")
+    return lines
 
 
 def _record(world: str, out: Path, seed: int) -> None:

@@ -48,7 +48,8 @@ def build_parser():
     p.add_argument("--adapt-trials", type=int, default=20,
                    help="trials per condition of the lifelong-adaptation run (0 skips it)")
     p.add_argument("--baselines", default="open_loop,random,closest",
-                   help="comma-separated subset of open_loop,random,closest (or 'none')")
+                   help="comma-separated: open_loop and any registered query strategy other "
+                        "than active (default open_loop,random,closest; 'none' for none)")
     p.add_argument("--no-pictures", action="store_true", help="skip overlays and plots")
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="a setting of the method (repeatable), e.g. --set localize=false; "
@@ -87,10 +88,13 @@ def config_from_args(args):
         raise ConfigError(f"--heldout expects VIEWSxN such as 2x30, got '{args.heldout}'") \
             from None
     names = () if args.baselines in ("", "none") else tuple(args.baselines.split(","))
-    unknown = set(names) - {"open_loop", "random", "closest"}
+    from executive.querying import learning_strategy_names
+    known = ["open_loop"] + [n for n in learning_strategy_names() if n != "active"]
+    unknown = [n for n in names if n not in known]
     if unknown:
-        raise ConfigError(f"unknown baseline(s) {', '.join(sorted(unknown))}; choose from "
-                          f"open_loop, random, closest")
+        raise ConfigError(f"unknown baseline(s) {', '.join(unknown)}; choose from "
+                          f"{', '.join(known)} (a baseline learner is any registered query "
+                          f"strategy but active)")
     cfg = EvalConfig(seed=args.seed, image_size=tuple(args.image_size), trials=args.trials,
                      max_tries=args.tries, max_visits=args.max_visits,
                      labels_per_visit=args.labels_per_visit, heldout_views=views,

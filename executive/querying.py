@@ -2,11 +2,13 @@
 from __future__ import annotations
 
 import functools
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
-__all__ = ["strategy_registry", "make_strategy", "build_query", "learning_strategy_names"]
+__all__ = ["strategy_registry", "make_strategy", "build_query", "learning_strategy_names",
+           "StrategyChoices"]
 
 
 @functools.lru_cache(maxsize=1)
@@ -24,6 +26,27 @@ def strategy_registry(handles: dict[str, Any] | None = None):
 def learning_strategy_names(handles: dict[str, Any] | None = None) -> list[str]:
     """Every registered query strategy's name."""
     return strategy_registry(handles).names()
+
+
+class StrategyChoices(Sequence):
+    """The values a tree's ``strategy`` parameter accepts: every registered query strategy,
+    then ``extra`` (``"mode"``: act where execution would). Read from the registry when first
+    asked, so a plugin's strategy is valid in a YAML tree without touching the core."""
+
+    def __init__(self, *extra: str):
+        self.extra = tuple(extra)
+
+    def _names(self) -> tuple[str, ...]:
+        return tuple(learning_strategy_names()) + self.extra
+
+    def __getitem__(self, index):
+        return self._names()[index]
+
+    def __len__(self) -> int:
+        return len(self._names())
+
+    def __repr__(self) -> str:
+        return repr(self._names())
 
 
 def make_strategy(name: str, settings: Any, handles: dict[str, Any] | None = None, *,

@@ -25,19 +25,50 @@ def _default_features() -> Any:
 
 @dataclass
 class Settings:
-    """The paper's defaults; tests and quick runs shrink the counts.
+    """The method's numbers and switches; tests and quick runs shrink the counts.
 
-    ``candidates_practice`` / ``candidates_runtime``: candidates sampled per capture (the authors'
-    code: 3,000 / 1,500); ``pca_components``: PCA dimensions (50); ``tour_sigma``: σ of the
-    spherical prior around the pointer hint during the tour (4 cm); ``labels_per_visit``: at most
-    this many labels per practice visit (6); ``max_reference_offset``: a capture whose nearest
-    cloud point is further than this from the reference does not show the device;
-    ``mode_weighting``: how execution picks the mode of the positive candidates — ``"decision"``
-    (ours: the KDE weighted by each candidate's SVM decision value, which keeps the mode off the
-    edge of the success region) or ``"none"`` (the paper: an unweighted KDE);
+    The defaults are ours (BENCHMARKS.md, run E5); each change to the paper's method is one
+    setting, and the paper's value is given in brackets. Counts: ``candidates_practice`` /
+    ``candidates_runtime``: candidates sampled per capture (the authors' code: 3,000 / 1,500);
+    ``pca_components`` (50); ``tour_sigma``: σ of the spherical prior around the pointer hint
+    during the tour (4 cm); ``labels_per_visit`` (6); ``max_reference_offset``: a capture whose
+    nearest cloud point is further than this from the reference does not show the device;
     ``converged_without_failure``: a skill that has succeeded this many times and never failed
-    (an open drawer closes wherever it is pushed) has no boundary to learn and counts as
-    converged; its execution acts nearest the reference.
+    (an open drawer closes wherever it is pushed) counts as converged.
+
+    Where the device is: ``localize`` (paper: False) finds the skill's landmark, cut from its
+    first capture, in every capture (``localize_search`` / ``localize_refine``: coarse and fine
+    search radii, m) instead of trusting the base's pose belief; ``tour_on_device`` (False)
+    samples the tour's tries on the device's own region (open3d plane + clusters) rather than
+    around the hint; ``centre_on_successes`` (False) centres later captures on where the skill
+    succeeded before; ``runtime_sigma_scale`` (1) shrinks the search prior at execution.
+
+    What the classifier sees: ``classifier_features`` — ``"appearance"`` (the paper: PCA of the
+    multi-scale patch features), ``"geometry"`` (where the candidate lies relative to the
+    located reference, RBF length ``geometry_length`` m) or ``"both"``.
+
+    What to label next: ``stop_rule`` — ``"support_margin"`` (the paper: nothing closer to the
+    boundary than the support vectors) or ``"stable"`` (the last ``stable_labels`` labels did not
+    change the predictions for this view's candidates: Cohen's κ ≥ ``stable_kappa``), either only
+    once each class has ``min_per_class`` labels; ``tour_strategy`` — ``"random"`` (the paper)
+    or ``"explore"`` (prior draws never within ``explore_spacing`` m of an earlier try);
+    ``strategy_options``: extra keyword arguments per registered strategy name.
+
+    Where to act: ``execution_choice`` — ``"kde"`` (the paper: the density mode of the
+    positively classified candidates, weighted as ``mode_weighting`` says: ``"decision"`` or
+    ``"none"``, the paper) or ``"deepest"`` (the predicted success farthest from every predicted
+    failure, decision < ``deepest_margin`` counting as failure); ``explore_retry_every`` (0):
+    after two misses every such retry tries the boundary away from the misses.
+
+    Other devices: ``prior`` — ``"auto"`` borrows the examples of the other devices of the
+    device's kind (in the store and in ``prior_stores``) with weight ``prior_weight`` ×
+    ``prior_half`` / (``prior_half`` + own labels), and then needs only ``prior_min_per_class`` own labels of
+    each class; ``"none"`` (the paper) learns each device alone (priors need geometry features).
+
+    Lifelong: a runtime label down-weights older labels it contradicts within
+    ``supersede_radius`` m by ``supersede_factor`` (paper: radius 0, off); ``forget_radius`` > 0
+    drops them instead; ``training_window`` (0: all) fits on the newest ``training_window // 2``
+    successes and as many failures only.
     """
 
     candidates_practice: int = 3000
@@ -75,7 +106,7 @@ class Settings:
     supersede_radius: float = 0.015
     supersede_factor: float = 0.2
     forget_radius: float = 0.0
-    training_window: int = 1000
+    training_window: int = 400
 
     def models(self, store: Any) -> Any:
         """The classifiers of ``store`` as these settings describe them
@@ -118,19 +149,24 @@ def parse_overrides(items) -> dict[str, Any]:
     for item in items:
         name, sep, text = str(item).partition("=")
         name = name.strip()
-        if not sep or name not in fields:
-            raise ConfigError(f"--set {item}: expected NAME=VALUE with NAME one of "
-                              f"{', '.join(sorted(fields))}{did_you_mean(name, fields)}")
+        if not sep:
+            raise ConfigError(f"--set {item}: expected NAME=VALUE")
+        if name not in fields:
+            raise ConfigError(f"--set {item}: no setting named '{name}'"
+                              f"{did_you_mean(name, fields) or ' (docs/method.md lists them)'}")
         default = fields[name].default
         try:
             if isinstance(default, bool):
                 if text.lower() not in ("true", "false", "1", "0", "yes", "no"):
                     raise ValueError(text)
                 value: Any = text.lower() in ("true", "1", "yes")
+            elif isinstance(default, tuple):          # e.g. prior_stores=a.sqlite,b.sqlite
+                value = tuple(part.strip() for part in text.split(",") if part.strip())
             else:
                 value = type(default)(text)
         except ValueError:
-            raise ConfigError(f"--set {item}: {name} takes a {type(default).__name__}, "
-                              f"got {text!r}") from None
+            wanted = {bool: "true or false", int: "an integer", float: "a number"}.get(
+                type(default), type(default).__name__)
+            raise ConfigError(f"--set {item}: {name} takes {wanted}, got {text!r}") from None
         out[name] = value
     return out

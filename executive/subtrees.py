@@ -18,7 +18,7 @@ from executive.nodes import (Act, AllPosesConverged, AlreadyDone, Applicable, Ch
                              Practising, Record, RegisterDevice, SelectPoint, Verify)
 from executive.nodes.conditions import ResolveBelief, WrongStateSuspected
 from executive.nodes.runlog import LogRun
-from executive.nodes.select import STRATEGIES
+from executive.nodes.select import LEARNING_STRATEGIES, STRATEGIES
 from homeskills.errors import ConfigError
 from skills.params import REQUIRED, Param, did_you_mean
 
@@ -312,8 +312,8 @@ TOUR = Subtree(
     (_DEVICE, Param("max_attempts", int, 100, "attempts before giving up", low=1, high=1000),
      Param("sigma", float, 0.04, "σ (m) of the spherical prior around the hint", low=0.001,
            high=0.5),
-     Param("strategy", str, "explore", "how the tour picks its tries (the paper: random)",
-           choices=("explore", "random"))),
+     Param("strategy", str, "explore", "how the tour picks its tries (the paper: random; any "
+           "registered query strategy)", choices=LEARNING_STRATEGIES)),
     lambda env, **c: tour(env, **c))
 
 SUBTREES: dict[str, Subtree] = {s.kind: s for s in (

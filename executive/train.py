@@ -20,11 +20,13 @@ def main(argv: list[str] | None = None) -> int:
                         "poses have converged. Resumable: a second run continues.")
     p.add_argument("--device", default=None, help="only this device")
     p.add_argument("--max-visits", type=int, default=100, help="visits per device at most")
-    p.add_argument("--strategy", default=None, choices=("active", "closest", "random"),
-                   help="label selection (default active learning)")
+    p.add_argument("--strategy", default=None,
+                   help="label selection: any registered query strategy (default active; "
+                        "'homeskills plugins strategies' lists them)")
     add_watch_options(p)
     args = p.parse_args(argv)
-    from executive.api import train
+    from executive.api import check_strategy, train
+    check_strategy(args.strategy)             # before the store is opened or created
     session = open_from_args(args)
     tracer = tracer_from_args(args, session, verb="train", argv=argv)
     live = next((s for s in tracer.sinks if getattr(s, "mode", "") == "tree"), None)

@@ -8,7 +8,8 @@ import numpy as np
 
 from homeskills.errors import HomeskillsError
 
-__all__ = ["Pick", "select", "schohn_cohn", "STRATEGIES", "UnknownStrategyError"]
+__all__ = ["Pick", "select", "schohn_cohn", "closest_to_boundary", "STRATEGIES",
+           "UnknownStrategyError"]
 
 STRATEGIES = ("active", "closest", "random")
 
@@ -62,6 +63,14 @@ def select(strategy: str, svm, X_unlabelled: np.ndarray, rng: np.random.Generato
     return chosen.select(query)
 
 
+def closest_to_boundary(decision: np.ndarray) -> int:
+    """Index of the smallest |decision|. Values within 1e-9 of each other count as a tie, won
+    by the first: far from every example an RBF SVM's decisions underflow to ±1e-60 or so,
+    whose order the floating-point summation (BLAS, memory alignment) does not keep from one
+    process to the next."""
+    return int(np.argmin(np.round(np.abs(np.asarray(decision, float)), 9)))
+
+
 def schohn_cohn(svm, X: np.ndarray, *, labelled_counts: tuple[int, int] | None = None,
                 min_per_class: int = 5, refuse_one_sided: bool = True) -> Pick:
     """The paper's rule: the candidate with the smallest |decision| if that is below the
@@ -75,7 +84,7 @@ def schohn_cohn(svm, X: np.ndarray, *, labelled_counts: tuple[int, int] | None =
         return Pick(None, False, "no unlabelled candidates left")
     decision = svm.decision_function(X)
     margins = np.abs(decision)
-    best = int(np.argmin(margins))
+    best = closest_to_boundary(decision)
     best_margin = float(margins[best])
     sv_margin = _support_margin(svm)
     if best_margin < sv_margin:

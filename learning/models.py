@@ -22,6 +22,13 @@ __all__ = ["SkillModels", "FeatureSpace", "FEATURE_MODES"]
 FEATURE_MODES = ("appearance", "geometry", "both")
 
 
+def newest_per_class(labels: np.ndarray, count: int) -> np.ndarray:
+    """Indices (in order) of the last ``count`` examples of each class of ``labels``."""
+    labels = np.asarray(labels)
+    keep = np.concatenate([np.flatnonzero(labels == c)[-count:] for c in (0, 1)])
+    return np.sort(keep)
+
+
 @dataclass(frozen=True)
 class FeatureSpace:
     """What the classifier sees of a candidate.
@@ -156,11 +163,15 @@ class SkillModels:
 
     def _own_examples(self, device: str, skill: str, basis
                       ) -> tuple[np.ndarray | None, np.ndarray, np.ndarray, np.ndarray]:
-        """The device's own usable examples, in time order and at most the newest ``window``:
-        raw features (None when the space does not look at them), geometry (n, 3; only those
-        with a located reference when the space needs geometry), labels and origins."""
+        """The device's own usable examples, in time order — with a ``window``, only the newest
+        ``window // 2`` successes and as many failures, so that a store that has grown for years
+        still has both sides of the boundary and costs a bounded fit: raw features (None when
+        the space does not look at them), geometry (n, 3; only those with a located reference
+        when the space needs geometry), labels and origins."""
+        per_class = self.window // 2 if self.window else 0
         if self.space.mode == "geometry":      # the features are not needed: a light query
-            points, references, y, origins = self.store.example_places(device, skill)
+            points, references, y, origins = self.store.example_places(
+                device, skill, newest_per_class=per_class, located_only=True)
             raw = None
         else:
             data = self.store.example_arrays(device, skill, usable_only=True)
@@ -175,10 +186,10 @@ class SkillModels:
             keep = np.all(np.isfinite(geometry), axis=1)
             geometry, y, origins = geometry[keep], y[keep], origins[keep]
             raw = None if raw is None else raw[keep]
-        if self.window and len(y) > self.window:
-            geometry, y, origins = geometry[-self.window:], y[-self.window:], \
-                origins[-self.window:]
-            raw = None if raw is None else raw[-self.window:]
+        if per_class:
+            keep = newest_per_class(y, per_class)
+            geometry, y, origins = geometry[keep], y[keep], origins[keep]
+            raw = None if raw is None else raw[keep]
         return raw, geometry, y, origins
 
     def borrowed(self, device: str, skill: str):

@@ -187,18 +187,32 @@ class ExampleQueries:
         points, references, labels, _ = self.example_places(device, skill)
         return points, references, labels
 
-    def example_places(self, device: str, skill: str
+    def example_places(self, device: str, skill: str, *, newest_per_class: int = 0,
+                       located_only: bool = False
                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """:meth:`example_positions` and each example's origin ('tour', 'practice', …)."""
-        rows = self._read("SELECT x, y, z, rx, ry, rz, label, origin FROM examples WHERE "
-                          "device = ? AND skill = ? AND status = 'ok' ORDER BY id",
-                          (device, skill))
+        """:meth:`example_positions` and each example's origin ('tour', 'practice', …), in
+        insertion order. ``newest_per_class`` > 0: only the newest that many successes and
+        that many failures (read from the end of the table, so a store that has grown for years
+        costs no more); ``located_only``: only examples with a located reference."""
+        sql = ("SELECT id, x, y, z, rx, ry, rz, label, origin FROM examples WHERE "
+               "device = ? AND skill = ? AND status = 'ok'")
+        if located_only:
+            sql += " AND rx IS NOT NULL"
+        if newest_per_class > 0:
+            with self._snapshot():
+                rows = [r for label in (0, 1) for r in self._read(
+                    sql + " AND label = ? ORDER BY id DESC LIMIT ?",
+                    (device, skill, label, int(newest_per_class)))]
+            rows.sort(key=lambda r: r[0])
+        else:
+            rows = self._read(sql + " ORDER BY id", (device, skill))
         if not rows:
             return (np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0, np.int64),
                     np.zeros(0, dtype=object))
-        a = np.array([[_NAN if v is None else v for v in r[:7]] for r in rows], dtype=np.float64)
+        a = np.array([[_NAN if v is None else v for v in r[1:8]] for r in rows],
+                     dtype=np.float64)
         return (a[:, :3], a[:, 3:6], a[:, 6].astype(np.int64),
-                np.array([r[7] for r in rows], dtype=object))
+                np.array([r[8] for r in rows], dtype=object))
 
     def state_key(self, device: str, skill: str) -> tuple:
         """Changes whenever what a classifier of (device, skill) learns from changes:

@@ -27,7 +27,7 @@ from typing import Any, Callable, ClassVar
 import numpy as np
 
 from homeskills.plugins import PluginRegistry
-from learning.active import Pick, schohn_cohn
+from learning.active import Pick, closest_to_boundary, schohn_cohn
 
 __all__ = ["Query", "Pick", "QueryStrategy", "StrategyRegistry", "Active", "Closest", "Random",
            "Explore", "ENTRY_POINT_GROUP", "STOP_RULES"]
@@ -114,32 +114,43 @@ class Active(QueryStrategy):
 
     def _stable(self, query: Query) -> Pick:
         decision = np.asarray(query.model.decision_function(query.features), float)
-        best = int(np.argmin(np.abs(decision)))
+        best = closest_to_boundary(decision)
         margin = float(abs(decision[best]))
         n_neg, n_pos = query.counts
         # a skill that has succeeded many times and hardly ever failed (a drawer closes wherever
         # it is pushed) has no more failures to find: its few are enough
         rarely_fails = n_pos >= 4 * self.min_per_class
+        positive = decision > 0
+        kappa = self._kappa(query, positive)
+        stable = kappa is not None and kappa >= self.stable_kappa
         if n_pos < self.min_per_class or (n_neg < self.min_per_class and not rarely_fails):
             return Pick(best, False, f"closest to the boundary |d| = {margin:.3f} (only "
-                                     f"{n_neg} failures / {n_pos} successes so far)", margin)
-        positive = decision > 0
+                                     f"{n_neg} failures / {n_pos} successes so far)", margin,
+                        guarded=stable)
         if self.refuse_one_sided and (not positive.any()
                                       or (positive.all() and not rarely_fails)):
             side = "successes" if positive.all() else "failures"
             return Pick(best, False, f"closest to the boundary |d| = {margin:.3f} (the "
-                                     f"classifier predicts only {side} here)", margin)
-        earlier = query.earlier(self.stable_labels) if query.earlier is not None else None
-        if earlier is None:
+                                     f"classifier predicts only {side} here)", margin,
+                        guarded=stable)
+        if kappa is None:
             return Pick(best, False, f"closest to the boundary |d| = {margin:.3f}", margin)
-        before = np.asarray(earlier.decision_function(query.features), float) > 0
-        kappa = cohen_kappa(positive, before)
-        if kappa >= self.stable_kappa:
+        if stable:
             return Pick(None, True, f"converged: the last {self.stable_labels} labels changed "
                                     f"the predictions here by little (κ = {kappa:.3f} ≥ "
                                     f"{self.stable_kappa})", margin)
         return Pick(best, False, f"closest to the boundary |d| = {margin:.3f} (κ = {kappa:.3f}"
                                  f" < {self.stable_kappa})", margin)
+
+
+    def _kappa(self, query: Query, positive: np.ndarray) -> float | None:
+        """Agreement of the classifier of ``stable_labels`` labels ago with the current one
+        on this view's candidates (None when there was none)."""
+        earlier = query.earlier(self.stable_labels) if query.earlier is not None else None
+        if earlier is None:
+            return None
+        before = np.asarray(earlier.decision_function(query.features), float) > 0
+        return cohen_kappa(positive, before)
 
 
 class Closest(QueryStrategy):
@@ -154,7 +165,7 @@ class Closest(QueryStrategy):
         if query.model is None:
             return Random().select(query)
         margins = np.abs(np.asarray(query.model.decision_function(query.features), float))
-        best = int(np.argmin(margins))
+        best = closest_to_boundary(margins)
         return Pick(best, False, f"closest to the boundary: |d| = {margins[best]:.4f}",
                     float(margins[best]))
 
@@ -198,7 +209,7 @@ class Explore(QueryStrategy):
         if query.positions is None or query.tried is None or len(query.tried) == 0:
             if query.model is not None:
                 margins = np.abs(np.asarray(query.model.decision_function(query.features)))
-                best = int(np.argmin(margins))
+                best = closest_to_boundary(margins)
                 return Pick(best, False, f"closest to the boundary (|d| = {margins[best]:.3f})",
                             float(margins[best]))
             return Pick(int(query.rng.integers(n)), False, f"random among {n} candidates "
@@ -211,7 +222,7 @@ class Explore(QueryStrategy):
                                      f"a tried point: the farthest ({gaps[best] * 100:.1f} cm)")
         if query.model is not None:      # a classifier already (borrowed examples): ask it
             margins = np.abs(np.asarray(query.model.decision_function(query.features[far])))
-            best = int(far[np.argmin(margins)])
+            best = int(far[closest_to_boundary(margins)])
             return Pick(best, False, f"closest to the boundary (|d| = {margins.min():.3f}) "
                                      f"among the {far.size} candidates away from tried points",
                         float(margins.min()))

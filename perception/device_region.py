@@ -2,7 +2,7 @@
 
 A light switch's plate stands a few millimetres off the wall, a rocker's paddle and bezel more, a
 drawer's metal handle gives no depth at all. :func:`find_device` fits the dominant surface
-around the user's hint (open3d's RANSAC plane), keeps the points that stand off it towards the
+around the user's hint (a seeded RANSAC plane), keeps the points that stand off it towards the
 camera (clustered with open3d's DBSCAN, the cluster nearest the hint) and the pixels the sensor
 missed there (projected onto the surface), and returns that region: its centre is a reference
 that does not depend on where the user pointed, and its points are where a skill can act.
@@ -39,8 +39,8 @@ def find_device(frame: Frame, cloud: RegisteredCloud, hint: np.ndarray, *,
                 radius: float = 0.15, tolerance: float = 0.004, margin: float = 0.015,
                 seed: int = 0) -> DeviceRegion:
     """The device around ``hint`` (base frame) in ``frame``/``cloud``; ``found`` is False (and
-    ``near`` covers every point within ``radius``) when nothing stands out of the surface."""
-    import open3d as o3d
+    ``near`` covers every point within ``radius``) when nothing stands out of the surface.
+    The same inputs and seed give the same region."""
     hint = np.asarray(hint, float).reshape(3)
     close = np.flatnonzero(np.linalg.norm(cloud.points - hint, axis=1) < radius)
     everything = np.zeros(len(cloud), bool)
@@ -48,11 +48,8 @@ def find_device(frame: Frame, cloud: RegisteredCloud, hint: np.ndarray, *,
     if close.size < 50:
         return DeviceRegion(hint.copy(), np.array([-1.0, 0, 0]), 0.0, np.zeros((0, 3)),
                             everything, False)
-    local = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(cloud.points[close]))
-    o3d.utility.random.seed(int(seed) % (2 ** 31))
-    (a, b, c, d), _ = local.segment_plane(distance_threshold=tolerance, ransac_n=3,
-                                          num_iterations=200)
-    normal, offset = np.array([a, b, c]), float(d)
+    normal, offset = _dominant_plane(cloud.points[close], tolerance,
+                                     np.random.default_rng(int(seed)))
     camera = np.asarray(frame.T_base_cam, float)[:3, 3]
     if normal @ camera + offset < 0:            # make the normal face the camera
         normal, offset = -normal, -offset
@@ -71,6 +68,27 @@ def find_device(frame: Frame, cloud: RegisteredCloud, hint: np.ndarray, *,
     near[close[gap <= margin]] = True
     centre = 0.5 * (points.min(axis=0) + points.max(axis=0))
     return DeviceRegion(centre, normal, offset, points, near, True)
+
+
+def _dominant_plane(points: np.ndarray, tolerance: float, rng: np.random.Generator,
+                    iterations: int = 200) -> tuple[np.ndarray, float]:
+    """RANSAC: the plane (unit normal, offset) with the most points within ``tolerance``,
+    refitted to its inliers by least squares. (open3d's ``segment_plane`` is not repeatable
+    from call to call even with its seed set, and the region must be.)"""
+    triples = points[rng.integers(len(points), size=(iterations, 3))]
+    normals = np.cross(triples[:, 1] - triples[:, 0], triples[:, 2] - triples[:, 0])
+    length = np.linalg.norm(normals, axis=1)
+    ok = length > 1e-9
+    if not ok.any():
+        return np.array([-1.0, 0.0, 0.0]), float(points[:, 0].mean())
+    normals = normals[ok] / length[ok, None]
+    offsets = -np.einsum("ij,ij->i", normals, triples[ok, 0])
+    inliers = np.abs(points @ normals.T + offsets) <= tolerance         # (n, planes)
+    best = int(np.argmax(inliers.sum(axis=0)))
+    fit = points[inliers[:, best]]
+    centre = fit.mean(axis=0)
+    normal = np.linalg.svd(fit - centre, full_matrices=False)[2][-1]
+    return normal, float(-normal @ centre)
 
 
 def _nearest_cluster(points: np.ndarray, hint: np.ndarray) -> np.ndarray:

@@ -125,3 +125,11 @@ def test_guards_prevent_the_soft_margin_stopping_trap():
           "guarded:", [(len(lab), round(c[-1], 3), g) for c, lab, g in guarded])
     assert all(len(lab) < 15 and c[-1] <= 0.5 for c, lab, _ in bare)
     assert all(c[-1] > 0.8 and g > 0 for c, _, g in guarded)
+
+
+def test_closest_to_boundary_breaks_underflow_ties_by_order():
+    """Decisions that differ by less than 1e-9 (far-field RBF underflow) tie; the first wins."""
+    from learning.active import closest_to_boundary
+    assert closest_to_boundary(np.array([1e-60, -1e-74, 0.5])) == 0
+    assert closest_to_boundary(np.array([0.3, -1e-12, 1e-60])) == 1
+    assert closest_to_boundary(np.array([0.3, -0.2, 0.25])) == 1

@@ -60,3 +60,80 @@ def test_decision_weights_move_the_mode_into_the_region():
     weighted, reason = choose_point(points, decision, weights="decision")
     assert abs(points[weighted, 2] + 0.02) < abs(points[plain, 2] + 0.02)
     assert abs(points[weighted, 2] + 0.02) < 0.005 and "weighted by decision" in reason
+
+
+# --- deepest_point: the positive candidate farthest from every predicted failure ------------
+
+def _wall_grid(step=0.002, half=0.04):
+    """Candidates on a wall (x = 0.6): a square grid in y, z, ``step`` apart."""
+    ys, zs = np.meshgrid(np.arange(-half, half + step / 2, step),
+                         np.arange(-half, half + step / 2, step))
+    return np.c_[np.full(ys.size, 0.6), ys.ravel(), zs.ravel()]
+
+
+def _disk(points, centre, radius):
+    return np.linalg.norm(points[:, 1:] - np.asarray(centre), axis=1) <= radius
+
+
+def test_deepest_point_picks_the_disk_centre_not_the_best_scored_edge():
+    """On a disk of predicted success, the centre is chosen, not an edge point that has a much
+    higher decision value (which the largest decision would take)."""
+    from learning.choice import deepest_point
+    points = _wall_grid()
+    inside = _disk(points, (0.01, -0.006), 0.02)
+    decision = np.where(inside, 0.4, -1.0)
+    edge = int(np.flatnonzero(inside)[np.argmax(points[inside, 1])])   # the disk's +y rim
+    decision[edge] = 3.0
+    i, reason = deepest_point(points, decision)
+    assert np.linalg.norm(points[i, 1:] - [0.01, -0.006]) < 0.0025
+    assert i != edge and "deepest of" in reason and "from the nearest predicted failure" in reason
+
+
+def test_deepest_point_breaks_near_ties_by_decision_value():
+    """Among candidates within `tie` of the deepest depth, the largest decision wins."""
+    from learning.choice import deepest_point
+    points = _wall_grid()
+    decision = np.where(_disk(points, (0.0, 0.0), 0.02), 0.4, -1.0)
+    beside = int(np.argmin(np.linalg.norm(points[:, 1:] - [0.002, 0.0], axis=1)))
+    decision[beside] = 2.0
+    centre = int(np.argmin(np.linalg.norm(points[:, 1:], axis=1)))
+    assert deepest_point(points, decision, tie=0.0)[0] == centre
+    assert deepest_point(points, decision, tie=0.003)[0] == beside
+
+
+def test_deepest_point_margin_counts_weak_positives_as_failures():
+    """A large region of weak positives wins with margin 0; with margin 0.5 the deepest point of
+    the smaller confident region is taken instead."""
+    from learning.choice import deepest_point
+    points = _wall_grid()
+    weak = _disk(points, (0.015, 0.0), 0.022)
+    strong = _disk(points, (-0.022, 0.0), 0.012)
+    decision = np.where(strong, 1.0, np.where(weak, 0.1, -1.0))
+    loose, _ = deepest_point(points, decision)
+    assert np.linalg.norm(points[loose, 1:] - [0.015, 0.0]) < 0.004
+    strict, _ = deepest_point(points, decision, margin=0.5)
+    assert np.linalg.norm(points[strict, 1:] - [-0.022, 0.0]) < 0.003
+    # a margin above every decision falls back to the predicted successes
+    assert deepest_point(points, decision, margin=5.0)[0] == loose
+
+
+def test_deepest_point_without_a_boundary_takes_the_largest_decision():
+    """No predicted failure (or no predicted success) among the candidates: argmax decision."""
+    from learning.choice import deepest_point
+    rng = np.random.default_rng(11)
+    points = rng.uniform(-0.03, 0.03, (50, 3))
+    decision = rng.uniform(0.1, 2.0, 50)
+    i, reason = deepest_point(points, decision)
+    assert i == int(np.argmax(decision)) and "every candidate predicted to succeed" in reason
+    i, reason = deepest_point(points, -decision)
+    assert i == int(np.argmax(-decision)) and "no candidate predicted to succeed" in reason
+
+
+def test_deepest_point_needs_one_decision_per_point():
+    """Mismatched lengths or no candidates are a ValueError naming both counts."""
+    import pytest
+    from learning.choice import deepest_point
+    with pytest.raises(ValueError, match="got 4 and 3"):
+        deepest_point(np.zeros((4, 3)), np.ones(3))
+    with pytest.raises(ValueError, match="got 0 and 0"):
+        deepest_point(np.zeros((0, 3)), np.zeros(0))

@@ -5,13 +5,15 @@ import json
 from pathlib import Path
 
 from executive.evaluation.config import PAPER
+from executive.evaluation.results import LabelRatio, device_results
 from executive.evaluation.tables import evaluated, summarise, table1_rows, tries_histogram
 
 __all__ = ["write_report", "load_results", "five_lines"]
 
 
 def load_results(out: str | Path) -> list[dict]:
-    """The per-device results saved under ``out/results``, in file-name order."""
+    """The per-device results saved under ``out/results``, in file-name order (as saved; read
+    them typed with :func:`executive.evaluation.results.device_results`)."""
     return [json.loads(p.read_text()) for p in sorted((Path(out) / "results").glob("*.json"))]
 
 
@@ -39,28 +41,29 @@ def _table2(results, max_tries: int) -> list[str]:
     s = summarise(results)
     cols = [str(k) for k in range(1, max_tries + 1)] + ["later"]
     lines = ["| method | trials | " + " | ".join(_column(c) for c in cols) +
-             " | failed | first try | within two | verdict ≠ true state |",
-             "|---|---|" + "---|" * (len(cols) + 4)]
+             " | failed | first try | within two | verdict ≠ true state | labels trained on |",
+             "|---|---|" + "---|" * (len(cols) + 5)]
     for method, m in s["methods"].items():
-        runs = [run for r in results for run in r["trials"].get(method, [])]
+        runs = [run for r in results for run in r.all_trials().get(method, ())]
         h = tries_histogram(runs, max_tries)
         lines.append(f"| {method} | {m['trials']} | " + " | ".join(str(h[c]) for c in cols) +
                      f" | {h['failed']} | {_pct(m['first_try'], m['trials'])} | "
                      f"{_pct(m['within_two'], m['trials'])} | "
-                     f"{m['verdict_vs_truth_disagreements']} |")
+                     f"{m['verdict_vs_truth_disagreements']} | "
+                     f"{'–' if m.get('labels') is None else m['labels']} |")
     paper_tries = [PAPER["first_try"], PAPER["within_two"] - PAPER["first_try"]]
     paper_tries = (paper_tries + [0] * len(cols))[:len(cols)]
     lines.append(f"| **paper** | {PAPER['trials']} | " + " | ".join(map(str, paper_tries)) +
                  f" | 0 | {_pct(PAPER['first_try'], PAPER['trials'])} | "
-                 f"{_pct(PAPER['within_two'], PAPER['trials'])} | |")
+                 f"{_pct(PAPER['within_two'], PAPER['trials'])} | | |")
     lines += ["", "Per skill (active learner):", "",
               "| home | device | skill | trials | " + " | ".join(_column(c) for c in cols) +
               " | failed |", "|---|---|---|---|" + "---|" * (len(cols) + 1)]
     for r in results:
-        for skill in r["pair"]:
-            runs = [t for t in r["trials"].get("active", []) if t["skill"] == skill]
+        for skill in r.pair or ():
+            runs = [t for t in r.all_trials().get("active", ()) if t.skill == skill]
             h = tries_histogram(runs, max_tries)
-            lines.append(f"| {r['home']} | {r['device']} | {skill} | {len(runs)} | " +
+            lines.append(f"| {r.home} | {r.device} | {skill} | {len(runs)} | " +
                          " | ".join(str(h[c]) for c in cols) + f" | {h['failed']} |")
     return lines
 
@@ -79,14 +82,16 @@ def _curves(results) -> list[str]:
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     fmt = lambda c: f"{c[-1][1]:.3f} @ {c[-1][0]}" if c else "–"   # noqa: E731
     for r in results:
-        for skill, c in r.get("curves", {}).items():
-            ratio = c.get("ratio") or {}
-            h = r["heldout"][skill]
+        if r.curves is None:
+            continue
+        for skill, c in r.curves.curves.items():
+            ratio = r.curves.ratio.get(skill) or LabelRatio()
+            h = r.curves.heldout[skill]
             lines.append(
-                f"| {r['home']} | {r['device']} | {skill} | {h['positives']}/{h['size']} | "
+                f"| {r.home} | {r.device} | {skill} | {h.positives}/{h.size} | "
                 f"{fmt(c.get('active'))} | {fmt(c.get('random'))} | {fmt(c.get('closest'))} | "
-                f"{_num(ratio.get('target'), 3)} | {ratio.get('active') or '–'} | "
-                f"{ratio.get('random') or '–'} | {_num(ratio.get('ratio'), 2)} |")
+                f"{_num(ratio.target, 3)} | {ratio.active or '–'} | "
+                f"{ratio.random or '–'} | {_num(ratio.ratio, 2)} |")
     return lines
 
 
@@ -95,16 +100,15 @@ def _adaptation(results) -> list[str]:
              "≥ 90 % first-try (window) | sequence (1 = first-try success) |",
              "|---|---|---|---|---|---|---|"]
     for r in results:
-        a = r.get("adaptation")
-        if not a:
+        a = r.adaptation
+        if a is None:
             continue
-        for key, name in (("no_learning", "without runtime learning"),
-                          ("learning", "with runtime learning")):
-            first = a[key]["first_try"]
-            rec = a[key]["recovered_after"]
-            lines.append(f"| {r['home']} | {r['device']} | {a['offset_m']} | {name} | "
+        for run, name in ((a.no_learning, "without runtime learning"),
+                          (a.learning, "with runtime learning")):
+            first, rec = run.first_try, run.recovered_after
+            lines.append(f"| {r.home} | {r.device} | {list(a.offset_m)} | {name} | "
                          f"{sum(first)}/{len(first)} | "
-                         f"{'not within the run' if rec is None else rec} ({a['window']}) | "
+                         f"{'not within the run' if rec is None else rec} ({a.window}) | "
                          f"{''.join('1' if f else '0' for f in first)} |")
     return lines
 
@@ -138,20 +142,21 @@ def write_report(out: str | Path, results: list[dict] | None = None, *, command:
     """Write ``out/report.md`` (+ ``summary.json`` and the tries histogram); returns its path."""
     from executive.evaluation.plots import plot_tries
     out = Path(out)
-    results = results if results is not None else load_results(out)
+    results = device_results(results if results is not None else load_results(out))
     summary = summarise(results)
     failed = summary["not_evaluated"]
     results = evaluated(results)
-    max_tries = max((r["config"]["max_tries"] for r in results), default=5)
-    hist = {m: tries_histogram([t for r in results for t in r["trials"].get(m, [])], max_tries)
+    max_tries = max((r.max_tries for r in results if r.max_tries is not None), default=5)
+    hist = {m: tries_histogram([t for r in results for t in r.all_trials().get(m, ())],
+                               max_tries)
             for m in summary["methods"]}
     (out / "pictures").mkdir(parents=True, exist_ok=True)
     plot_tries(out / "pictures" / "tries_histogram.png", hist, max_tries)
-    cfg = results[0]["config"] if results else {}
+    cfg = results[0].config if results else {}
     lines = ["# homeskills evaluation — the paper's experiments in simulation", ""]
     if command:
         lines += [f"Command: `{command}`", ""]
-    lines += [f"Devices: {', '.join(r['home'] + '/' + r['device'] for r in results)}.",
+    lines += [f"Devices: {', '.join(r.home + '/' + r.device for r in results)}.",
               f"Settings: image {cfg.get('image_size')}, candidates practice/runtime "
               f"{cfg.get('candidates_practice')}/{cfg.get('candidates_runtime')}, ≤ "
               f"{cfg.get('labels_per_visit')} labels per visit, ≤ {cfg.get('max_visits')} "
@@ -171,8 +176,10 @@ def write_report(out: str | Path, results: list[dict] | None = None, *, command:
               "the pointer hint, transformed with the believed pose; *open loop (tour)* acts at "
               "the first point where the skill succeeded during the tour; *random* and "
               "*closest* are learners trained from the same tour with random selection and "
-              "with closest-to-boundary selection (no stop rule), each given exactly the "
-              "labels the active learner used per skill.", "",
+              "with closest-to-boundary selection (no stop rule), each trained until it holds "
+              "the labels the active learner used per skill; 'labels trained on' says how many "
+              "each got (a learner that never succeeds cannot reset the device for the "
+              "complement and stops short).", "",
               "![tries](pictures/tries_histogram.png)", "",
               "## Learning curves — held-out balanced accuracy vs labels", "",
               "The held-out set of each skill: fresh views (navigation error included), "
@@ -191,16 +198,16 @@ def write_report(out: str | Path, results: list[dict] | None = None, *, command:
                             "it each trial's data is discarded.", ""] + _adaptation(results)
     lines += ["", "## Pictures", ""]
     for r in results:
-        for pic in r.get("pictures", []):
-            lines += [f"### {r['home']} / {r['device']} / {pic['skill']} — {pic['which']}", "",
-                      f"![{pic['skill']}]({pic['path']})", ""]
-        for skill, path in r.get("curve_pictures", {}).items():
+        for pic in r.pictures.pictures if r.pictures is not None else ():
+            lines += [f"### {r.home} / {r.device} / {pic.skill} — {pic.which}", "",
+                      f"![{pic.skill}]({pic.path})", ""]
+        for skill, path in (r.curves.pictures if r.curves is not None else {}).items():
             lines += [f"![curve {skill}]({path})", ""]
     lines += ["## Timing (seconds)", "", "| home | device | tour | train | trials | held-out | "
               "adaptation | total |", "|---|---|---|---|---|---|---|---|"]
     for r in results:
-        t = r["timing"]
-        lines.append(f"| {r['home']} | {r['device']} | " + " | ".join(
+        t = r.timing
+        lines.append(f"| {r.home} | {r.device} | " + " | ".join(
             f"{t.get(k, 0):.0f}" for k in ("tour_s", "train_s", "trials_s", "heldout_s",
                                             "adaptation_s", "total_s")) + " |")
     path = out / "report.md"

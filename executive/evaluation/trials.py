@@ -11,8 +11,8 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from executive.evaluation.config import derive_seed
-from executive.evaluation.worldops import drive, finish, goal_reached, rescue, start_state
-from executive.nodes.perceive import map_to_base
+from executive.evaluation.worldops import drive, goal_reached, rescue, start_state
+from executive.looking import map_to_base
 from skills.errors import RobotError
 
 __all__ = ["TrialSpec", "TrialResult", "plan_trials", "prepare", "run_trial", "run_open_loop"]
@@ -33,7 +33,7 @@ class TrialSpec:
         return f"trial:{self.device}:{self.skill}:{self.index}"
 
 
-@dataclass
+@dataclass(frozen=True)
 class TrialResult:
     """How a trial went: the skill's own verdict, the executions it took, the true state."""
 
@@ -48,6 +48,13 @@ class TrialResult:
 
     def to_dict(self) -> dict:
         return asdict(self)
+
+    @classmethod
+    def from_dict(cls, d) -> "TrialResult":
+        """A trial read back from a result file (a missing field reads as empty)."""
+        return cls(d.get("device", ""), d.get("skill", ""), d.get("index", 0),
+                   d.get("method", ""), d.get("success", False), d.get("tries", 0),
+                   d.get("truly_done", False), d.get("reason", ""))
 
 
 def plan_trials(seed: int, home: str, device: str, skills, count: int, n_poses: int
@@ -113,9 +120,8 @@ def run_open_loop(session, spec: TrialSpec, *, kind: str, pair, source: str = "h
         point = wins[0].point if wins else map_to_base(info.hint, session.robot.estimated_pose())
     else:
         point = map_to_base(info.hint, session.robot.estimated_pose())
-    skill = session.registry.create(spec.skill)
-    zone = getattr(session.home.devices.get(spec.device), "safe_zone", None)
-    outcome = finish(skill.execute(session.robot, point, safe_zone=zone))
+    from executive.evaluation.views import execute_at
+    outcome = execute_at(session, spec.device, spec.skill, point)
     truth = session.world.ground_truth(spec.device)
     return TrialResult(spec.device, spec.skill, spec.index, f"open loop ({source})",
                        bool(outcome.success), 1, goal_reached(kind, pair, spec.skill, truth),

@@ -6,15 +6,13 @@ tool may do; practice never does it. Each label resets the device to the skill's
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from executive.evaluation.worldops import drive, finish, rescue, start_state
-from executive.nodes.perceive import map_to_base
 from skills.errors import RobotError
 
-__all__ = ["look", "label_by_execution", "heldout_set", "LabelledSet"]
+__all__ = ["look", "execute_at", "label_by_execution", "heldout_set", "LabelledSet"]
 
 
 @dataclass
@@ -36,12 +34,30 @@ class LabelledSet:
 
 
 def look(session, device: str, skill: str, count: int, rng: np.random.Generator,
-         sigma=None):
+         sigma=None, sigma_scale: float = 1.0):
     """Stow the tool, look at the device, capture, sample ``count`` candidates with the skill's
-    search prior (or ``sigma``) and featurise them — the executive's own Perceive routine."""
+    search prior (σ × ``sigma_scale``, or ``sigma``) and featurise them — the executive's own
+    Perceive routine (:func:`executive.looking.look`)."""
     from executive.looking import LookRequest, look as executive_look
     handles = dict(session.handles(), rng=rng)
-    return finish(executive_look(handles, LookRequest(device, skill, count, sigma=sigma)))
+    return finish(executive_look(handles, LookRequest(device, skill, count, sigma=sigma,
+                                                      sigma_scale=sigma_scale)))
+
+
+def execute_at(session, device: str, skill: str, point):
+    """Run ``skill`` at ``point`` (base frame) to its Outcome the way the executive's Act node
+    does — its own ``start``: the registry's skill, the device's safe zone, the session's
+    robot — but with nothing recorded (labelling by execution, the open-loop baselines)."""
+    from executive.context import Context
+    from executive.nodes.act import Act
+    act = Act(device=device, skill=skill)
+    act.setup(robot=session.robot, registry=session.registry, home=session.home,
+              context=Context())
+    act.context.state(device, skill).point = np.asarray(point, float)
+    run = act.start()
+    if run is None:                     # the skill plugin's constructor is broken
+        raise RuntimeError(act._broken)
+    return finish(run)
 
 
 def new_view(session, device: str, pose_index: int, seed: int) -> None:
@@ -55,13 +71,10 @@ def new_view(session, device: str, pose_index: int, seed: int) -> None:
 def label_by_execution(session, device: str, skill: str, points: np.ndarray, *, kind: str,
                        pair) -> np.ndarray:
     """Execute ``skill`` at each point from the device's start state; the skill's own verdicts."""
-    runner = session.registry.create(skill)
-    zone = getattr(session.home.devices.get(device), "safe_zone", None)
     labels = []
     for point in points:
         session.world.set_device_state(device, **start_state(kind, pair, skill))
-        outcome = finish(runner.execute(session.robot, np.asarray(point, float), safe_zone=zone))
-        labels.append(bool(outcome.success))
+        labels.append(bool(execute_at(session, device, skill, point).success))
     return np.asarray(labels, bool)
 
 
@@ -83,8 +96,7 @@ def heldout_set(session, device: str, skill: str, *, views: int, per_view: int, 
             rescue(session, device)
             continue
         session.world.set_device_state(device, **start_state(kind, pair, skill))
-        sigma = np.asarray(session.registry.get(skill).search_sigma, float) * sigma_scale
-        view = look(session, device, skill, per_view, rng, sigma=tuple(sigma))
+        view = look(session, device, skill, per_view, rng, sigma_scale=sigma_scale)
         raws.append(view.raw_features)
         geometry.append(view.geometry)
         labels.append(label_by_execution(session, device, skill, view.points, kind=kind,

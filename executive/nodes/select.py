@@ -4,12 +4,15 @@ from __future__ import annotations
 import numpy as np
 
 from executive.nodes.base import ExecutiveNode, Status
+from executive.querying import StrategyChoices
 from skills.params import REQUIRED, Param
 
 __all__ = ["SelectPoint", "LEARNING_STRATEGIES", "STRATEGIES", "execution_point"]
 
-LEARNING_STRATEGIES = ("active", "closest", "random", "explore")   # the built-ins
-STRATEGIES = LEARNING_STRATEGIES + ("mode",)
+LEARNING_STRATEGIES = StrategyChoices()
+"""Every registered query strategy (the built-ins: active, closest, random, explore)."""
+STRATEGIES = StrategyChoices("mode")
+"""What a ``strategy`` parameter accepts: a query strategy, or ``mode`` (execution)."""
 
 
 def execution_point(settings, points: np.ndarray, decision: np.ndarray) -> tuple[int, str]:
@@ -41,13 +44,15 @@ def boundary_away_from(points: np.ndarray, failed: np.ndarray, decision: np.ndar
 class SelectPoint(ExecutiveNode):
     """Pick the next candidate of the current capture that has not been tried yet.
 
-    ``active`` (Schohn & Cohn: closest to the boundary, only if closer than every support vector;
-    FAILURE "converged" otherwise), ``closest`` (closest to the boundary, no stop rule),
-    ``random``, or ``mode`` (execution: the KDE mode of the positively classified points).
+    A learning ``strategy`` — any registered query strategy (``learning.strategies``):
+    ``active`` (Schohn & Cohn, until its stop rule says the learner converged: FAILURE
+    "converged", or what ``when_converged`` says), ``closest``, ``random``, ``explore`` or a
+    plugin's — picks what to label next; ``mode`` picks where to act during execution
+    (``execution_point``: the deepest point of the predicted success region by default).
     Before the skill has one success and one failure there is no classifier: the learning
     strategies then pick at random, ``mode`` picks the candidate nearest the reference.
-    A run-wide strategy in the context (the evaluation's baselines) replaces the three learning
-    strategies, never ``mode``.
+    A run-wide strategy in the context (the evaluation's baselines) replaces every learning
+    strategy, never ``mode``.
     """
 
     kind = "select_point"
@@ -72,7 +77,7 @@ class SelectPoint(ExecutiveNode):
         if untried.size == 0:
             return self.fail(f"all {len(capture.indices)} candidates of this view were tried")
         strategy = self.config["strategy"]
-        if strategy in LEARNING_STRATEGIES and self.context.strategy:
+        if strategy != "mode" and self.context.strategy:
             strategy = self.context.strategy
         model = self.models.get(device, skill)
         state.decision = (None if model is None or capture.features is None
@@ -122,7 +127,8 @@ class SelectPoint(ExecutiveNode):
             state.converged = bool(pick.converged)
             if self.config["when_converged"] == "closest" and len(untried):
                 margins = np.abs(np.asarray(model.decision_function(query.features)))
-                return untried[int(np.argmin(margins))], "converged; closest to the boundary"
+                from learning.active import closest_to_boundary
+                return untried[closest_to_boundary(margins)], "converged; closest to the boundary"
             if self.config["when_converged"] == "mode" and len(untried):
                 choice, reason = self._mode(model, capture, untried)
                 return choice, f"converged; acting where execution would: {reason}"

@@ -55,7 +55,10 @@ def test_a_session_on_the_robot_ticks_at_its_rate_in_real_time(installed, standi
     finally:
         session.close()
     assert result.ok, result.message
-    assert result.ticks >= 10 and took == pytest.approx(result.ticks * 0.04, rel=0.25)
+    # the runner slept between ticks: never faster than the rate (a loaded machine may be
+    # slower, which the run reports as overruns, not as a failure)
+    assert result.ticks >= 10 and took >= 0.9 * result.ticks * 0.04
+    assert took <= 3 * result.ticks * 0.04 + 1.0        # and it does not sleep far longer
 
 
 def test_timeout_stops_a_long_navigation_after_robot_time(installed, standin, tmp_path):

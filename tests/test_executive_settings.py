@@ -1,0 +1,90 @@
+"""Tests of executive.settings: --set overrides and the classifiers the settings describe."""
+import numpy as np
+import pytest
+
+from executive.settings import Settings, parse_overrides
+from homeskills.errors import ConfigError
+from learning import DeviceStore, Example
+
+
+def test_overrides_are_typed_like_the_defaults():
+    """bool, float, int and str settings come back as their default's type."""
+    out = parse_overrides(["localize=false", "geometry_length=0.005", "min_per_class=3",
+                           "stop_rule=support_margin", "tour_on_device=YES",
+                           "supersede_factor=1"])
+    assert out == {"localize": False, "geometry_length": 0.005, "min_per_class": 3,
+                   "stop_rule": "support_margin", "tour_on_device": True,
+                   "supersede_factor": 1.0}
+    assert type(out["min_per_class"]) is int and type(out["supersede_factor"]) is float
+    assert type(out["localize"]) is bool
+    for text, value in (("true", True), ("1", True), ("no", False), ("0", False)):
+        assert parse_overrides([f"localize={text}"]) == {"localize": value}
+    assert Settings(**out).min_per_class == 3
+
+
+def test_no_overrides_give_an_empty_dict():
+    """No items, no overrides; a later item for the same name wins."""
+    assert parse_overrides([]) == {}
+    assert parse_overrides(["min_per_class=2", "min_per_class=7"]) == {"min_per_class": 7}
+
+
+def test_an_unknown_setting_is_a_config_error_with_a_suggestion():
+    """A misspelt name raises ConfigError naming the item and suggesting the right name."""
+    with pytest.raises(ConfigError, match=r"--set geometry_lenght=0\.005: no setting named "
+                                          r"'geometry_lenght' — did you mean 'geometry_length'\?"):
+        parse_overrides(["geometry_lenght=0.005"])
+    with pytest.raises(ConfigError, match="--set localize: expected NAME=VALUE"):
+        parse_overrides(["localize"])                 # no '='
+
+
+def test_a_value_of_the_wrong_type_is_a_config_error_naming_the_setting():
+    """An int, float or bool setting given text it cannot take names the setting and type."""
+    cases = (("min_per_class=many", "min_per_class takes an integer, got 'many'"),
+             ("min_per_class=2.5", "min_per_class takes an integer, got '2.5'"),
+             ("geometry_length=short", "geometry_length takes a number, got 'short'"),
+             ("localize=maybe", "localize takes true or false, got 'maybe'"))
+    for item, message in cases:
+        with pytest.raises(ConfigError) as e:
+            parse_overrides([item])
+        assert message in str(e.value), item
+
+
+def test_a_tuple_setting_takes_a_path_not_its_characters():
+    """--set prior_stores=a.db gives one store path, not ('a', '.', 'd', 'b')."""
+    assert parse_overrides(["prior_stores=a.db"]) == {"prior_stores": ("a.db",)}
+
+
+def test_models_honour_classifier_features(tmp_path):
+    """Settings.models(store) uses the settings' feature space, length and superseding."""
+    with DeviceStore.open(tmp_path / "s.db") as store:
+        for mode in ("geometry", "appearance", "both"):
+            models = Settings(classifier_features=mode, geometry_length=0.004,
+                              supersede_radius=0.02, training_window=50).models(store)
+            assert models.space.mode == mode and models.space.length == 0.004
+            assert models.supersede_radius == 0.02 and models.window == 50
+            # only the geometry space can borrow other devices' examples
+            assert (models.priors is not None) == (mode == "geometry")
+        with pytest.raises(ValueError, match="'mode' parameter of FeatureSpace"):
+            Settings(classifier_features="colour").models(store)
+
+
+def test_geometry_models_learn_from_where_the_tries_were(tmp_path):
+    """With geometry features the classifier separates tries by their place relative to the
+    reference, whatever their (identical) appearance."""
+    rng = np.random.default_rng(0)
+    with DeviceStore.open(tmp_path / "s.db") as store:
+        for _ in range(10):
+            reference = np.array([0.6, 0.0, 1.2]) + rng.normal(0, 0.03, 3)
+            for label, z in ((1, 0.0), (0, 0.03)):
+                offset = np.array([0.0, 0.0, z]) + rng.normal(0, 0.001, 3)
+                store.append("sw", "up", Example(np.zeros(4), label, reference + offset,
+                                                 reference=reference))
+        settings = Settings(classifier_features="geometry", prior="none")
+        models = settings.models(store)
+        model = models.get("sw", "up")
+        probe = models.features("sw", "up", np.zeros((2, 4)),
+                                np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 0.03]]))
+        assert probe == pytest.approx(np.array([[0, 0, 0], [0, 0, 0.03]]) /
+                                      (np.sqrt(2) * settings.geometry_length))
+        d = model.decision_function(probe)
+        assert d[0] > 0 > d[1]
