@@ -11,6 +11,7 @@ from typing import Any, Callable, Sequence
 
 import py_trees
 from py_trees.composites import Selector, Sequence as Seq
+from py_trees.behaviours import Failure
 from py_trees.decorators import FailureIsSuccess, Inverter, Repeat, Retry
 
 from executive.nodes import (Act, AllPosesConverged, AlreadyDone, Applicable, ChoosePracticePose,
@@ -201,11 +202,14 @@ def training(env: BuildEnv, device: str, max_visits: int = 100, labels: int = 6,
 
 
 def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.04,
-         strategy: str = "explore") -> Seq:
+         strategy: str = "explore", swap_tries: int = 10) -> Seq:
     """Initialization: store the device, drive to its parking pose, capture, fit the PCA basis
     there, sample around the pointer hint (σ = ``sigma``) and run the pair at candidates picked
-    by ``strategy`` ('explore': away from the points tried; the paper: 'random') until the first skill has a success and a failure and its complement a success (FAILURE
-    after ``max_attempts``). The complement's failures are recorded when they happen; some
+    by ``strategy`` ('explore': away from the points tried; the paper: 'random') until the
+    first skill has a success and a failure and its complement a success (FAILURE after
+    ``max_attempts``). After each failure of the complement the device is captured again; after
+    ``swap_tries`` failures in a row the first skill is tried again (a failed try may have left
+    the device where the complement cannot act: a drawer pushed shut by a stopped motion). The complement's failures are recorded when they happen; some
     complements hardly ever fail near the hint (an open drawer closes wherever it is pushed),
     and waiting for one would never end.
 
@@ -221,8 +225,16 @@ def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.0
             Seq(f"swap to {second}", memory=True, children=[
                 Perceive(device=device, skill=second, reference="device", sigma=sigma,
                          purpose="tour"),
-                Retry(f"retry {second} (≤{max_attempts} tries)",
-                      attempt(device, second, strategy, "tour"), num_failures=max_attempts)])]),
+                Retry(f"retry {second} (≤{swap_tries} tries)", Selector(
+                    f"{second}, else look again", memory=True, children=[
+                        attempt(device, second, strategy, "tour"),
+                        # a failed try may have moved the device (a push stopped half-way):
+                        # the next one starts from a fresh capture, not a stale one
+                        Seq("look again", memory=True, children=[
+                            Perceive(device=device, skill=second, reference="device",
+                                     sigma=sigma, purpose="tour"),
+                            Failure(name="tried from a fresh capture next")])]),
+                      num_failures=min(swap_tries, max_attempts))])]),
         Labelled(device=device, skill=first),
         Labelled(device=device, skill=second, negatives=0)])
     return Seq(f"tour {device}", memory=True, children=[
@@ -313,7 +325,9 @@ TOUR = Subtree(
      Param("sigma", float, 0.04, "σ (m) of the spherical prior around the hint", low=0.001,
            high=0.5),
      Param("strategy", str, "explore", "how the tour picks its tries (the paper: random; any "
-           "registered query strategy)", choices=LEARNING_STRATEGIES)),
+           "registered query strategy)", choices=LEARNING_STRATEGIES),
+     Param("swap_tries", int, 10, "complement executions in a row before the first skill is "
+           "tried again", low=1, high=1000)),
     lambda env, **c: tour(env, **c))
 
 SUBTREES: dict[str, Subtree] = {s.kind: s for s in (
