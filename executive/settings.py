@@ -62,8 +62,11 @@ class Settings:
 
     Other devices: ``prior`` — ``"auto"`` borrows the examples of the other devices of the
     device's kind (in the store and in ``prior_stores``) with weight ``prior_weight`` ×
-    ``prior_half`` / (``prior_half`` + own labels), and then needs only ``prior_min_per_class`` own labels of
-    each class; ``"none"`` (the paper) learns each device alone (priors need geometry features).
+    ``prior_half`` / (``prior_half`` + own labels), and then needs only
+    ``prior_min_per_class`` own labels of each class; ``"none"`` (the paper) learns each device
+    alone (priors need geometry features). Only the kinds in ``prior_kinds`` borrow (empty:
+    every kind); the default leaves drawers out: they come in every size, and where one
+    drawer's handle lies says little about another's (BENCHMARKS.md, the priors table).
 
     Lifelong: a runtime label down-weights older labels it contradicts within
     ``supersede_radius`` m by ``supersede_factor`` (paper: radius 0, off); ``forget_radius`` > 0
@@ -103,6 +106,7 @@ class Settings:
     prior_half: float = 20.0
     prior_min_per_class: int = 1
     prior_stores: tuple = ()
+    prior_kinds: tuple = ("rocker", "toggle")
     supersede_radius: float = 0.015
     supersede_factor: float = 0.2
     forget_radius: float = 0.0
@@ -122,7 +126,8 @@ class Settings:
                            prior_weight=self.prior_weight, prior_half=self.prior_half,
                            supersede_radius=self.supersede_radius,
                            supersede_factor=self.supersede_factor,
-                           forget_radius=self.forget_radius, window=self.training_window)
+                           forget_radius=self.forget_radius, window=self.training_window,
+                           prior_kinds=self.prior_kinds)
 
     def feature_space(self) -> Any:
         """What the classifiers see of a candidate (``learning.models.FeatureSpace``)."""

@@ -92,8 +92,9 @@ class SkillModels:
     def __init__(self, store: Any, space: FeatureSpace | None = None, *, priors: Any = None,
                  prior_weight: float = 1.0, prior_half: float = 10.0,
                  supersede_radius: float = 0.0, supersede_factor: float = 0.2,
-                 forget_radius: float = 0.0, window: int = 0):
+                 forget_radius: float = 0.0, window: int = 0, prior_kinds=()):
         self.store = store
+        self.prior_kinds = tuple(prior_kinds)
         self.space = space or FeatureSpace()
         self.priors = priors if self.space.mode == "geometry" else None
         self.prior_weight, self.prior_half = float(prior_weight), float(prior_half)
@@ -194,12 +195,15 @@ class SkillModels:
 
     def borrowed(self, device: str, skill: str):
         """The examples borrowed from other devices of this device's kind (none without a
-        prior source, or for a device the store does not know)."""
+        prior source, for a device the store does not know, or for a kind not in
+        ``prior_kinds`` when that is given)."""
         from learning.priors import PriorExamples
         if self.priors is None:
             return PriorExamples.empty()
         try:
             record = self.store.device(device)
         except StoreError:
+            return PriorExamples.empty()
+        if self.prior_kinds and record.kind not in self.prior_kinds:
             return PriorExamples.empty()
         return self.priors.examples(record.kind, skill, home=record.home, device=device)
