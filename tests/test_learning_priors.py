@@ -187,3 +187,17 @@ def test_own_labels_take_over_from_the_prior(tmp_path):
         model = models.get("a", UP)
         assert _decision(model, [0.0, 0.0, 0.04])[0] > 0
         assert _decision(model, [0.0, 0.0, 0.0])[0] < 0
+
+
+def test_only_the_prior_kinds_borrow(tmp_path):
+    """Settings.prior_kinds: a kind outside it learns alone; an empty tuple lets every kind."""
+    rng = np.random.default_rng(4)
+    with DeviceStore.open(tmp_path / "s.db") as store:
+        for name in ("a", "b"):
+            store.add_device(_record(name, kind="drawer"))
+        _teach(store, "b", rng, n=6)
+        assert Settings().prior_kinds == ("rocker", "toggle")
+        assert Settings().models(store).get("a", UP) is None            # drawers: alone
+        assert Settings(prior_kinds=()).models(store).get("a", UP) is not None
+        assert Settings(prior_kinds=("drawer",)).models(store).borrowed("a", UP).devices == \
+            ["flat/b"]
