@@ -2,8 +2,8 @@
 
 Home tour, autonomous practice and the evaluation (test trials with retry, baselines, learning
 curves, lifelong adaptation, pictures) of every device of ``aware_home``, two devices at a time,
-then every device learned once more from a fresh store that borrows the examples of the *other*
-devices of its kind (cross-device priors), with settings that finish in under 15 minutes on 2
+then every device of a kind that borrows (the two toggle switches) learned once more from a
+fresh store that borrows the examples of the *other* devices of its kind (cross-device priors), with settings that finish in under 15 minutes on 2
 cores. Prints where the report and the (fresh) stores are, a summary and the priors table. The
 full-size run is ``python -m executive.evaluate``.
 """
@@ -20,7 +20,7 @@ from executive.cli import guard
 __all__ = ["main", "DEMO_ARGS", "PRIOR_ARGS", "priors_table"]
 
 DEMO_ARGS = ["--image-size", "320x240", "--candidates", "600", "--runtime-candidates", "300",
-             "--trials", "10", "--max-visits", "60", "--heldout", "2x30", "--adapt-trials", "10"]
+             "--trials", "6", "--max-visits", "60", "--heldout", "2x20", "--adapt-trials", "8"]
 """The evaluation options of the demo (measured to fit the 15-minute budget; BENCHMARKS.md)."""
 
 PRIOR_ARGS = ["--image-size", "320x240", "--candidates", "600", "--runtime-candidates", "300",
@@ -41,6 +41,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--jobs", type=int, default=2, help="devices in parallel (default 2)")
     p.add_argument("--seed", type=int, default=0)
     args = p.parse_args(argv)
+    borrowers = _borrowing_devices(args.world)          # reads the home file: a bad one stops here
     out = Path(args.out)
     for part in ("stores", "results", "pictures"):       # a fresh store for every demo
         shutil.rmtree(out / part, ignore_errors=True)
@@ -50,13 +51,13 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.perf_counter()
     code = evaluate(["--world", args.world, "--out", str(out), "--jobs", str(args.jobs),
                      "--seed", str(args.seed), *DEMO_ARGS])
-    if code == 0:
-        print("priors: every device again from a fresh store, borrowing from the others of "
-              "its kind …", flush=True)
+    if code == 0 and borrowers:
+        print(f"priors: {', '.join(borrowers)} again from a fresh store, borrowing from the "
+              f"other devices of their kind …", flush=True)
         shutil.rmtree(out / "priors", ignore_errors=True)
         code = evaluate(["--world", args.world, "--out", str(out / "priors"), "--jobs",
                          str(args.jobs), "--seed", str(args.seed), "--prior-from", str(out),
-                         *PRIOR_ARGS])
+                         *[a for d in borrowers for a in ("--device", d)], *PRIOR_ARGS])
         if code == 0:
             print("\n".join(priors_table(out, out / "priors")))
     if code == 0:
@@ -64,6 +65,19 @@ def main(argv: list[str] | None = None) -> int:
     print(f"demo wall time: {time.perf_counter() - t0:.0f} s; stores: "
           f"{(out / 'stores').resolve()}")
     return code
+
+
+def _borrowing_devices(world: str) -> list[str]:
+    """The devices of the home with another device of their kind, of a kind that borrows
+    (``Settings.prior_kinds``)."""
+    from collections import Counter
+    from executive.settings import Settings
+    from executive.wiring import load_home
+    home = load_home(world)
+    kinds = {stop.device: home.devices[stop.device].kind for stop in home.tour}
+    count = Counter(kinds.values())
+    borrow = Settings().prior_kinds
+    return [d for d, k in kinds.items() if count[k] > 1 and (not borrow or k in borrow)]
 
 
 def priors_table(scratch: Path, borrowed: Path) -> list[str]:

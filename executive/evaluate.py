@@ -27,7 +27,8 @@ def build_parser():
     p.add_argument("--world", action="append", default=None, metavar="HOME",
                    help="home name (in worlds/homes/) or path to a home file; repeat for "
                         "several (default: hrl_lab and aware_home)")
-    p.add_argument("--device", default=None, help="only this device")
+    p.add_argument("--device", action="append", default=None,
+                   help="only this device (repeatable)")
     p.add_argument("--out", "--store", dest="out", default=None, metavar="DIR",
                    help="report folder; the stores go in DIR/stores (default: "
                         "./out/evaluation-<time>)")

@@ -14,15 +14,16 @@ from executive.evaluation.device import evaluate_device
 __all__ = ["device_jobs", "evaluate"]
 
 
-def device_jobs(homes, device: str | None = None) -> list[tuple[str, str]]:
-    """(home file, device) for every tour stop of the homes (or only ``device``, in the homes
-    that have it). ``homes`` are home names or paths to home files; each job carries the
+def device_jobs(homes, device=None) -> list[tuple[str, str]]:
+    """(home file, device) for every tour stop of the homes (or only ``device`` — a name or
+    several — in the homes that have it). ``homes`` are home names or paths to home files; each job carries the
     home file's absolute path, so a worker process (or a cluster node that shares the
     filesystem) loads the very file that was named. ConfigError when no home has ``device`` or
     two different files share a home name (their stores and results would overwrite each
     other's)."""
     from executive.wiring import load_home
     from homeskills.errors import ConfigError
+    wanted = None if device is None else ({device} if isinstance(device, str) else set(device))
     jobs, files = [], {}
     for ref in homes:
         home = load_home(ref)
@@ -31,10 +32,11 @@ def device_jobs(homes, device: str | None = None) -> list[tuple[str, str]]:
             raise ConfigError(f"--world {ref}: home '{home.name}' is also the name of "
                               f"{files[home.name]}; give each home file its own 'name'")
         for stop in home.tour:
-            if (device is None or stop.device == device) and (path, stop.device) not in jobs:
+            if (wanted is None or stop.device in wanted) and (path, stop.device) not in jobs:
                 jobs.append((path, stop.device))
     if not jobs:
-        raise ConfigError(f"no tour of {', '.join(homes)} has a device '{device}'")
+        raise ConfigError(f"no tour of {', '.join(homes)} has a device "
+                          f"{', '.join(repr(d) for d in sorted(wanted or ()))}")
     return jobs
 
 
