@@ -1,11 +1,11 @@
 """``python -m executive.demo`` (``make demo``): the whole method on the default home.
 
-Home tour, autonomous practice and the evaluation (test trials with retry, baselines, learning
-curves, lifelong adaptation, pictures) of every device of ``aware_home``, two devices at a time,
-then every device of a kind that borrows (the two toggle switches) learned once more from a
-fresh store that borrows the examples of the *other* devices of its kind (cross-device priors), with settings that finish in under 15 minutes on 2
-cores. Prints where the report and the (fresh) stores are, a summary and the priors table. The
-full-size run is ``python -m executive.evaluate``.
+Home tour, autonomous practice and the evaluation (test trials with retry, the open-loop and
+random-learner baselines, pictures) of every device of ``aware_home``, two devices at a time;
+then the devices of a kind that borrows and has a sibling (the two toggle switches) learned once
+more from fresh stores that borrow the other toggle's examples (cross-device priors). Settings
+fit 15 minutes on a slow 2-core machine. Prints where the report and the (fresh) stores are, a
+summary and the priors table. The full-size run is ``python -m executive.evaluate``.
 """
 from __future__ import annotations
 
@@ -20,8 +20,11 @@ from executive.cli import guard
 __all__ = ["main", "DEMO_ARGS", "PRIOR_ARGS", "priors_table"]
 
 DEMO_ARGS = ["--image-size", "320x240", "--candidates", "600", "--runtime-candidates", "300",
-             "--trials", "6", "--max-visits", "60", "--heldout", "2x20", "--adapt-trials", "8"]
-"""The evaluation options of the demo (measured to fit the 15-minute budget; BENCHMARKS.md)."""
+             "--trials", "5", "--max-visits", "60", "--heldout", "0x0", "--adapt-trials", "0",
+             "--baselines", "open_loop,random"]
+"""The evaluation options of the demo, measured to fit 15 minutes on a slow 2-core machine
+(BENCHMARKS.md): the learning curves, the closest-to-boundary learner and the lifelong run are
+left to ``python -m executive.evaluate``."""
 
 PRIOR_ARGS = ["--image-size", "320x240", "--candidates", "600", "--runtime-candidates", "300",
               "--trials", "5", "--max-visits", "60", "--heldout", "0x0", "--adapt-trials", "0",
