@@ -202,14 +202,16 @@ def training(env: BuildEnv, device: str, max_visits: int = 100, labels: int = 6,
 
 
 def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.04,
-         strategy: str = "explore", swap_tries: int = 10) -> Seq:
+         strategy: str = "explore", swap_tries: int = 100) -> Seq:
     """Initialization: store the device, drive to its parking pose, capture, fit the PCA basis
     there, sample around the pointer hint (σ = ``sigma``) and run the pair at candidates picked
     by ``strategy`` ('explore': away from the points tried; the paper: 'random') until the
     first skill has a success and a failure and its complement a success (FAILURE after
-    ``max_attempts``). After each failure of the complement the device is captured again; after
-    ``swap_tries`` failures in a row the first skill is tried again (a failed try may have left
-    the device where the complement cannot act: a drawer pushed shut by a stopped motion). The complement's failures are recorded when they happen; some
+    ``max_attempts``). After each failure of the complement the device is captured again (a
+    failed try may have moved it: a push stopped half-way); after ``swap_tries`` failures in a
+    row the first skill is tried again. (10 looked right for a drawer a stopped push had shut,
+    but a toggle whose complement needs 30 tries then never finishes its tour: the first skill
+    cannot succeed on a switch that is already up.) The complement's failures are recorded when they happen; some
     complements hardly ever fail near the hint (an open drawer closes wherever it is pushed),
     and waiting for one would never end.
 
@@ -326,7 +328,7 @@ TOUR = Subtree(
            high=0.5),
      Param("strategy", str, "explore", "how the tour picks its tries (the paper: random; any "
            "registered query strategy)", choices=LEARNING_STRATEGIES),
-     Param("swap_tries", int, 10, "complement executions in a row before the first skill is "
+     Param("swap_tries", int, 100, "complement executions in a row before the first skill is "
            "tried again", low=1, high=1000)),
     lambda env, **c: tour(env, **c))
 
