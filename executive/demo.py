@@ -1,7 +1,7 @@
 """``python -m executive.demo`` (``make demo``): the whole method on the default home.
 
-Home tour, autonomous practice and the evaluation (test trials with retry, the open-loop and
-random-learner baselines, pictures) of every device of ``aware_home``, two devices at a time;
+Home tour, autonomous practice and the evaluation (test trials with retry, the open-loop
+baselines, pictures) of every device of ``aware_home``, two devices at a time;
 then the devices of a kind that borrows and has a sibling (the two toggle switches) learned once
 more from fresh stores that borrow the other toggle's examples (cross-device priors). Settings
 fit 15 minutes on a slow 2-core machine. Prints where the report and the (fresh) stores are, a
@@ -21,10 +21,10 @@ __all__ = ["main", "DEMO_ARGS", "PRIOR_ARGS", "priors_table"]
 
 DEMO_ARGS = ["--image-size", "320x240", "--candidates", "600", "--runtime-candidates", "300",
              "--trials", "5", "--max-visits", "60", "--heldout", "0x0", "--adapt-trials", "0",
-             "--baselines", "open_loop,random"]
+             "--baselines", "open_loop"]
 """The evaluation options of the demo, measured to fit 15 minutes on a slow 2-core machine
-(BENCHMARKS.md): the learning curves, the closest-to-boundary learner and the lifelong run are
-left to ``python -m executive.evaluate``."""
+(BENCHMARKS.md): the learning curves, the random and closest-to-boundary learners and the
+lifelong run are left to ``python -m executive.evaluate``."""
 
 PRIOR_ARGS = ["--image-size", "320x240", "--candidates", "600", "--runtime-candidates", "300",
               "--trials", "5", "--max-visits", "60", "--heldout", "0x0", "--adapt-trials", "0",
