@@ -123,7 +123,12 @@ def test_operate_after_a_flip_still_gets_the_device_there(home):
     result, tracer = run(home, operate(home.env, DEVICE, skill, tries=3),
                          Context(origin="runtime", tag="t"))
     assert result.ok and home.device["on"] == (skill == ON)
-    assert store.label_balance(DEVICE, skill)["wrong_state"] == before["wrong_state"] + 3
+    # the three failed tries of this run are marked; so may be failures from the right state
+    # since the last success (when the flip happened is unknown), never more than a streak
+    this_run = [e for e in store.examples(DEVICE, skill) if e.tag == "t" and not e.label]
+    assert len(this_run) == 3 and all(e.status == "wrong_state" for e in this_run)
+    added = store.label_balance(DEVICE, skill)["wrong_state"] - before["wrong_state"]
+    assert 3 <= added <= 3 + BELIEF_STREAK[1]
     assert any("marked wrong_state" in e["message"] and e["status"] == "SUCCESS"
                for e in tracer.events)
     (record,) = store.runs(tag="t")
