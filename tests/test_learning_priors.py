@@ -32,6 +32,11 @@ def _teach(store, device, rng, *, success_at=(0.0, 0.0, 0.0), n=8, origin="pract
                                              origin=origin, reference=reference))
 
 
+def _add_toggles(store, *names):
+    for name in names:
+        store.add_device(_record(name))
+
+
 def _ring(rng):
     angle = rng.uniform(0, 2 * np.pi)
     radius = rng.uniform(0.03, 0.05)
@@ -63,8 +68,7 @@ def test_a_device_borrows_from_other_devices_of_its_kind_only(tmp_path):
         other.add_device(_record("a", home="house"))      # same name, another home
         _teach(other, "a", rng, n=2)
     with DeviceStore.open(tmp_path / "s.db") as store:
-        store.add_device(_record("a"))
-        store.add_device(_record("b"))
+        _add_toggles(store, "a", "b")
         store.add_device(_record("rocker", kind="rocker"))
         store.add_device(_record("c", skills=("other.up", "other.down")))
         for name, n in (("a", 5), ("b", 3), ("rocker", 4)):
@@ -98,8 +102,7 @@ def test_examples_of_the_live_store_are_not_cached(tmp_path):
     """A label added to another device of the session's own store is borrowed at the next call."""
     rng = np.random.default_rng(1)
     with DeviceStore.open(tmp_path / "s.db") as store:
-        store.add_device(_record("a"))
-        store.add_device(_record("b"))
+        _add_toggles(store, "a", "b")
         _teach(store, "b", rng, n=2)
         source = PriorSource(stores=[store])
         assert len(source.examples("toggle", UP, home="flat", device="a")) == 4
@@ -112,8 +115,7 @@ def test_a_new_device_gets_a_classifier_from_its_kind_before_its_first_label(tmp
     other toggle succeeded and failure where it failed; without priors it has no classifier."""
     rng = np.random.default_rng(2)
     with DeviceStore.open(tmp_path / "s.db") as store:
-        store.add_device(_record("a"))
-        store.add_device(_record("b"))
+        _add_toggles(store, "a", "b")
         _teach(store, "b", rng, success_at=(0.0, 0.01, 0.0), n=10)
         models = SkillModels(store, SPACE, priors=PriorSource(stores=[store]))
         model = models.get("a", UP)
@@ -133,8 +135,7 @@ def test_settings_models_honour_the_prior_setting(tmp_path):
     """Settings(prior='auto').models gives the borrowed classifier; prior='none' gives None."""
     rng = np.random.default_rng(3)
     with DeviceStore.open(tmp_path / "s.db") as store:
-        store.add_device(_record("a"))
-        store.add_device(_record("b"))
+        _add_toggles(store, "a", "b")
         _teach(store, "b", rng, n=6)
         assert Settings(prior="auto").models(store).get("a", UP) is not None
         assert Settings(prior="none").models(store).get("a", UP) is None
@@ -155,8 +156,7 @@ def test_borrowed_weights_follow_the_own_label_count_also_for_the_earlier_classi
     monkeypatch.setattr(models_module, "BalancedSVM", Recording)
     rng = np.random.default_rng(4)
     with DeviceStore.open(tmp_path / "s.db") as store:
-        store.add_device(_record("a"))
-        store.add_device(_record("b"))
+        _add_toggles(store, "a", "b")
         _teach(store, "b", rng, n=5)                   # 10 borrowed
         _teach(store, "a", rng, n=3)                   # 6 own
         models = SkillModels(store, SPACE, priors=PriorSource(stores=[store]),
@@ -176,8 +176,7 @@ def test_own_labels_take_over_from_the_prior(tmp_path):
     them, although the borrowed examples alone predict the other device's band."""
     rng = np.random.default_rng(5)
     with DeviceStore.open(tmp_path / "s.db") as store:
-        store.add_device(_record("a"))
-        store.add_device(_record("b"))
+        _add_toggles(store, "a", "b")
         _teach(store, "b", rng, success_at=(0.0, 0.0, 0.0), n=10)
         models = SkillModels(store, SPACE, priors=PriorSource(stores=[store]),
                              prior_weight=1.0, prior_half=2.0)

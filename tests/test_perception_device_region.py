@@ -4,6 +4,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from executive.looking import map_to_base
+
 import worlds
 from perception.cloud import RegisteredCloud
 from perception.device_region import find_device
@@ -109,7 +111,7 @@ def world():
 
 
 def _in_base(pose: Pose2D, point_map) -> np.ndarray:
-    return (np.linalg.inv(pose.matrix()) @ np.append(point_map, 1.0))[:3]
+    return map_to_base(point_map, pose)
 
 
 def _capture(world, device):

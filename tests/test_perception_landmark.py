@@ -4,6 +4,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from executive.looking import map_to_base
+
 import worlds
 from learning import DeviceStore
 from perception.errors import PerceptionError
@@ -23,7 +25,7 @@ def world():
 
 
 def _in_base(pose: Pose2D, point_map) -> np.ndarray:
-    return (np.linalg.inv(pose.matrix()) @ np.append(point_map, 1.0))[:3]
+    return map_to_base(point_map, pose)
 
 
 def _moved(pose: Pose2D, sideways: float, turn: float) -> Pose2D:
