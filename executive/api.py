@@ -24,7 +24,7 @@ from executive.runner import RunResult, run_tree
 from executive.subtrees import BuildEnv, operate as operate_tree, tour as tour_tree
 from executive.subtrees import training as training_tree
 from executive.tracing import Tracer
-from homeskills.errors import ConfigError, HomeskillsError
+from homeskills.errors import ConfigError
 from skills.errors import RobotError
 from skills.params import did_you_mean
 

@@ -8,7 +8,6 @@ this installation is listed from its plain entry points.
 """
 from __future__ import annotations
 
-import argparse
 import importlib
 import importlib.metadata as metadata
 import sys

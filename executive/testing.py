@@ -11,7 +11,7 @@ settings) in one mapping, with settings small enough for tests.
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from types import SimpleNamespace
 from typing import Any, Callable
 

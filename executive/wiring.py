@@ -6,7 +6,6 @@ hands them out as one :class:`Session`.
 """
 from __future__ import annotations
 
-import json
 import os
 from dataclasses import dataclass, field
 from pathlib import Path

@@ -117,8 +117,6 @@ def five_lines(summary: dict) -> list[str]:
     """The five-line summary the demo ends with."""
     m = summary["methods"]
     active = m.get("active", {"trials": 0, "first_try": 0, "within_two": 0})
-    loop = m.get("open loop (tour)") or m.get("open loop (hint)")
-    rnd = m.get("random")
     ratio = summary.get("label_ratio_median")
     missing = summary.get("not_evaluated") or []
     note = (f" ({len(missing)} device(s) not evaluated: "
