@@ -173,5 +173,24 @@ def parse_overrides(items) -> dict[str, Any]:
             wanted = {bool: "true or false", int: "an integer", float: "a number"}.get(
                 type(default), type(default).__name__)
             raise ConfigError(f"--set {item}: {name} takes {wanted}, got {text!r}") from None
+        choices = _choices(name)
+        if choices is not None and value not in choices:
+            raise ConfigError(f"--set {item}: {name} must be one of {', '.join(choices)}"
+                              f"{did_you_mean(str(value), choices)}")
         out[name] = value
     return out
+
+
+def _choices(name: str) -> list[str] | None:
+    """The values a text setting takes (checked before anything is opened or stored)."""
+    if name == "tour_strategy":
+        from executive.querying import learning_strategy_names
+        return learning_strategy_names()
+    if name == "classifier_features":
+        from learning.models import FEATURE_MODES
+        return list(FEATURE_MODES)
+    if name == "stop_rule":
+        from learning.strategies import STOP_RULES
+        return list(STOP_RULES)
+    return {"execution_choice": ["deepest", "kde"], "mode_weighting": ["decision", "none"],
+            "prior": ["auto", "none"]}.get(name)

@@ -88,3 +88,12 @@ def test_geometry_models_learn_from_where_the_tries_were(tmp_path):
                                       (np.sqrt(2) * settings.geometry_length))
         d = model.decision_function(probe)
         assert d[0] > 0 > d[1]
+
+
+def test_a_text_setting_outside_its_choices_is_a_config_error():
+    """A misspelt strategy or stop rule is refused before anything is opened, with a suggestion."""
+    with pytest.raises(ConfigError, match="tour_strategy must be one of .*did you mean 'explore'"):
+        parse_overrides(["tour_strategy=explor"])
+    with pytest.raises(ConfigError, match="stop_rule must be one of support_margin, stable"):
+        parse_overrides(["stop_rule=never"])
+    assert parse_overrides(["execution_choice=kde"]) == {"execution_choice": "kde"}
