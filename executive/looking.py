@@ -128,7 +128,8 @@ def _locate(store, settings, device: str, skill: str, frame, cloud, believed: np
     """The device's reference in this capture — the centre of the device's region in the
     capture its landmark was cut from — found from the skill's landmark, or from the belief;
     its correlation score (None: not found); and how far from where the pose belief put it the
-    device was found. A skill without a landmark gets one cut from this capture (its first)."""
+    device was found. A skill without a landmark gets one cut from this capture (its first),
+    around the device's region nearest the hint."""
     if not settings.localize:
         return believed, None, np.zeros(3)
     from perception.landmark import Landmark, locate
@@ -136,16 +137,24 @@ def _locate(store, settings, device: str, skill: str, frame, cloud, believed: np
     if not arrays:
         from perception.device_region import find_device
         region = find_device(frame, cloud, believed, seed=int(rng.integers(2 ** 31)))
-        anchor = region.centre - believed if region.found else np.zeros(3)
-        landmark = Landmark.from_frame(frame, believed)
-        store.set_skill_arrays(device, skill, LANDMARK, {**landmark.to_arrays(),
-                                                         "anchor": anchor})
-        return believed + anchor, 1.0, np.zeros(3)
+        offset = region.centre - believed if region.found else np.zeros(3)
+        # cut around the device itself, not around the hint: an open drawer's hint shows the
+        # inside of its box, which looks the same everywhere
+        try:
+            landmark = Landmark.from_frame(frame, believed + offset)
+        except PerceptionError:
+            landmark, offset = Landmark.from_frame(frame, believed), np.zeros(3)
+        store.set_skill_arrays(device, skill, LANDMARK, {
+            **landmark.to_arrays(), "offset": offset, "anchor": np.zeros(3)})
+        return believed + offset, 1.0, np.zeros(3)
+    # offset: from the hint to the landmark's reference; anchor: from there to the device's
+    # region centre (landmarks of older stores were cut at the hint: offset 0)
+    offset = np.asarray(arrays.get("offset", np.zeros(3)), float)
     anchor = np.asarray(arrays.get("anchor", np.zeros(3)), float)
-    found = locate(frame, Landmark.from_arrays(arrays), believed,
+    found = locate(frame, Landmark.from_arrays(arrays), believed + offset,
                    search_m=settings.localize_search, refine_m=settings.localize_refine)
     if not found.found:
-        return believed + anchor, None, np.zeros(3)
+        return believed + offset + anchor, None, np.zeros(3)
     return found.point + anchor, found.score, found.shift
 
 

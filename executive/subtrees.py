@@ -84,7 +84,7 @@ BELIEF_CHECK_TRIES = 1
 
 def check_belief(env: BuildEnv, device: str, skill: str,
                  streak: tuple[int, int] = BELIEF_STREAK, purpose: str = "runtime",
-                 origin: str = "") -> Seq:
+                 origin: str = "", before_success: bool = False) -> Seq:
     """After ``skill`` failed: is the device already where ``skill`` leads (a person flipped the
     switch, a crash rolled the home back)? When the failure streak suggests so, run the
     complement at its best point: if it succeeds, the device was in the other state — the
@@ -93,7 +93,8 @@ def check_belief(env: BuildEnv, device: str, skill: str,
     the check's own failures marked wrong_state."""
     comp = env.complement(device, skill)
     return Seq(f"check the belief about {device}", memory=True, children=[
-        WrongStateSuspected(device=device, skill=skill, streak=streak[0], most=streak[1]),
+        WrongStateSuspected(device=device, skill=skill, streak=streak[0], most=streak[1],
+                            before_success=before_success),
         Perceive(device=device, skill=comp, purpose="runtime"),
         FailureIsSuccess(f"{comp} tried", Retry(
             f"try {comp} (≤{BELIEF_CHECK_TRIES})", attempt(device, comp, "mode", origin),
@@ -201,6 +202,10 @@ def training(env: BuildEnv, device: str, max_visits: int = 100, labels: int = 6,
         AllPosesConverged(device=device)])
 
 
+TOUR_BELIEF_STREAK = 5
+"""Failures in a row of the tour's complement after which the first skill is tried once."""
+
+
 def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.04,
          strategy: str = "explore", swap_tries: int = 100) -> Seq:
     """Initialization: store the device, drive to its parking pose, capture, fit the PCA basis
@@ -208,12 +213,14 @@ def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.0
     by ``strategy`` ('explore': away from the points tried; the paper: 'random') until the
     first skill has a success and a failure and its complement a success (FAILURE after
     ``max_attempts``). After each failure of the complement the device is captured again (a
-    failed try may have moved it: a push stopped half-way); after ``swap_tries`` failures in a
-    row the first skill is tried again. (10 looked right for a drawer a stopped push had shut,
-    but a toggle whose complement needs 30 tries then never finishes its tour: the first skill
-    cannot succeed on a switch that is already up.) The complement's failures are recorded when they happen; some
-    complements hardly ever fail near the hint (an open drawer closes wherever it is pushed),
-    and waiting for one would never end.
+    failed try may have moved it: a push stopped half-way), and after every
+    :data:`TOUR_BELIEF_STREAK` failures in a row the first skill is tried once at its best
+    point, as practice's belief check does: a push that shut the drawer although it failed
+    leaves the complement nothing to do until the drawer is open again; on a switch already up
+    the try fails and is marked wrong_state (never trained on), and the complement goes on.
+    After ``swap_tries`` failures in a row the first skill is tried again from the start. The
+    complement's failures are recorded when they happen; some complements hardly ever fail near
+    the hint (an open drawer closes wherever it is pushed), and waiting for one would never end.
 
     As in the paper, both skills sample around the user's hint — not the complement around the
     handed-over point, where a drawer always closes and the tour would never see it fail."""
@@ -230,6 +237,14 @@ def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.0
                 Retry(f"retry {second} (≤{swap_tries} tries)", Selector(
                     f"{second}, else look again", memory=True, children=[
                         attempt(device, second, strategy, "tour"),
+                        # a push stopped half-way may have shut the drawer: every
+                        # TOUR_BELIEF_STREAK failures in a row, the first skill is tried once
+                        # (its failure marked wrong_state, never trained on)
+                        Seq(f"{first} once, if {second} keeps failing", memory=True, children=[
+                            FailureIsSuccess(f"{first} tried", check_belief(
+                                env, device, second, streak=(TOUR_BELIEF_STREAK,) * 2,
+                                purpose="tour", origin="tour", before_success=True)),
+                            Failure(name="belief checked")]),
                         # a failed try may have moved the device (a push stopped half-way):
                         # the next one starts from a fresh capture, not a stale one
                         Seq("look again", memory=True, children=[

@@ -93,11 +93,15 @@ class ZoneGuard:
         here = np.asarray(self._robot.tool_position(), float)
         short = zone.short_of_open_side(here)
         if short is not None and short > 0.0 and zone.excursion(here) <= WATCH_MARGIN:
-            retreat = here + (short + _RETREAT_CLEARANCE) * np.asarray(zone.outward)
-            if self._robot.reachable(retreat):
-                backed = yield from self.move_tool(retreat, speed=_RETREAT_SPEED)
-                if not backed.reached:
-                    return backed
+            # the full clearance may lie beyond the arm's reach (a zone reaching close to the
+            # base): then back out as far beyond the open face as the arm can
+            for clearance in (_RETREAT_CLEARANCE, _RETREAT_CLEARANCE / 2, _RETREAT_CLEARANCE / 4):
+                retreat = here + (short + clearance) * np.asarray(zone.outward)
+                if self._robot.reachable(retreat):
+                    backed = yield from self.move_tool(retreat, speed=_RETREAT_SPEED)
+                    if not backed.reached:
+                        return backed
+                    break
         allowed = float(zone.excursion(self._robot.tool_position()))
         return (yield from self._watched(self._robot.move_tool_home(), allowed))
 

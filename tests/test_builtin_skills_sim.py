@@ -76,3 +76,30 @@ def test_skill_works_in_the_simulated_home(worlds_by_home, home, device, name):
         assert changed is expected, f"{name} at {where}: device changed={changed}"
         assert outcome.success is expected, outcome.reason
         assert ticks <= SKILLS[name].max_ticks
+
+
+def test_drawer_close_sees_a_front_left_standing_proud():
+    """Pushed 1.5 cm above the front's top edge, the palm (4.5 cm behind the fingertips) closes the drawer until the fingers
+    meet the cabinet frame — a finger's length (4 cm) short. The tool was blocked in contact,
+    so touch alone says closed; the look after the push sees the front standing proud."""
+    from worlds.sim import SimWorld
+    with SimWorld("aware_home", seed=4, image_size=(160, 120)) as world:
+        device = "white_ikea_drawer"
+        stop = next(s for s in world.home.tour if s.device == device)
+        top = world.home.devices[device].size[1] / 2
+        verdicts = {}
+        for margin in (0.0, DrawerClose().config["flush_margin"]):
+            world.place_robot(stop.parking_pose)
+            world.set_device_state(device, open=0.2)
+            skill = DrawerClose(flush_margin=margin)
+            # a point 3 cm behind the front (on the frame above it, as the cloud had it when
+            # the drawer was shut): the reach's overshoot brings the palm onto the front's edge
+            point = _point(world, stop, "drawer.close", 0.0, top + 1.5 * CM) + [0.03, 0, 0]
+            outcome, ticks = run_skill(world.robot, skill, point)
+            left_open = world.ground_truth(device)["open"]
+            assert 0.03 < left_open < 0.06, (left_open, outcome.reason)
+            assert ticks <= skill.max_ticks
+            verdicts[margin] = outcome
+        assert verdicts[0.0].success, verdicts[0.0].reason          # touch alone is fooled
+        checked = verdicts[DrawerClose().config["flush_margin"]]
+        assert not checked.success and "proud" in checked.reason, checked.reason

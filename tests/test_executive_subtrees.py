@@ -61,6 +61,56 @@ def test_tour_fails_clearly_when_a_success_never_comes(session):
     assert session["store"].counts(DEVICE, ON) == (4, 0)
 
 
+def _shutting_pair():
+    """on/off skills of a device with a state: 'off' fails on a device that is off, and its
+    failures shut the device (a push the cabinet stopped half-way leaves the drawer shut)."""
+    from skills.api import Outcome, Skill
+    device = {"on": False}
+
+    class _Stateful(Skill):
+        search_sigma = (0.02, 0.1, 0.1)
+        max_ticks = 100
+        log: list = []
+
+        def run(self, robot, point):
+            yield
+            type(self).log.append(self.name)
+            wants_on = self.name.endswith(".on")
+            ok = device["on"] != wants_on and (not wants_on or point[2] > 1.0) \
+                and (wants_on or len([n for n in self.log if n.endswith(".off")]) > 1)
+            device["on"] = wants_on if ok else (False if not wants_on else device["on"])
+            return Outcome(ok, point, "changed" if ok else "did not change")
+
+        def verify(self, before, after):
+            return True
+
+    on = type("StatefulOn", (_Stateful,), {"name": ON, "complement": OFF, "log": []})
+    off = type("StatefulOff", (_Stateful,), {"name": OFF, "complement": ON, "log": on.log})
+    return on, off
+
+
+def test_the_tour_tries_its_first_skill_again_when_the_complement_keeps_failing(session):
+    """The complement's first try fails and shuts the device; every later try must fail until
+    the first skill runs again. After TOUR_BELIEF_STREAK failures in a row the tour tries the
+    first skill once: it succeeds, those failures are marked wrong_state, the complement then
+    succeeds and the tour ends long before its 100 complement tries."""
+    from executive.subtrees import TOUR_BELIEF_STREAK
+    pair = _shutting_pair()
+    session["registry"] = SkillRegistry.from_classes(pair)
+    env = BuildEnv(session["home"], session["registry"])
+    result, _, _ = run(session, tour(env, DEVICE), origin="tour")
+    assert result.ok, result
+    log = pair[0].log
+    first_on = log.index(ON)
+    streak = log[first_on + 1:first_on + 1 + TOUR_BELIEF_STREAK]
+    assert streak == [OFF] * TOUR_BELIEF_STREAK, log
+    assert log[first_on + 1 + TOUR_BELIEF_STREAK] == ON, log    # the belief check
+    assert len(log) < 30, log
+    store = session["store"]
+    assert len(store.examples(DEVICE, OFF, status="wrong_state")) >= TOUR_BELIEF_STREAK - 1
+    assert store.counts(DEVICE, OFF)[1] >= 1
+
+
 def test_retry_after_failure_records_and_reselects_from_the_same_capture(session):
     """operate: the first try fails and is recorded as a negative, the second try acts at a new
     point of the same capture and succeeds, and that ends the retry."""

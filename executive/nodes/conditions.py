@@ -148,6 +148,8 @@ def suspicious_streak(success_rate: float, fewest: int, most: int) -> int:
     the shortest streak with probability below :data:`UNLIKELY`, within [fewest, most]."""
     if success_rate >= 1.0:
         return fewest
+    if success_rate <= 0.0:
+        return most
     needed = math.ceil(math.log(UNLIKELY) / math.log(1.0 - success_rate))
     return max(fewest, min(most, needed))
 
@@ -168,6 +170,8 @@ class WrongStateSuspected(ExecutiveNode):
         Param("skill", str, REQUIRED, "skill that just failed"),
         Param("streak", int, 3, "fewest failures in a row that raise the suspicion", low=1),
         Param("most", int, 6, "failures in a row that always raise it", low=1),
+        Param("before_success", bool, False, "suspect also before the skill's first success "
+              "on the device (the tour: a push stopped half-way may have shut the drawer)"),
     )
 
     def step(self) -> Status:
@@ -179,10 +183,11 @@ class WrongStateSuspected(ExecutiveNode):
             return self.fail(f"belief kept: no try of '{skill}' since the last capture touched "
                              f"the device (refused, raised or none)")
         negatives, positives = self.store.counts(device, skill)
-        if positives == 0:
+        if positives == 0 and not self.config["before_success"]:
             return self.fail(f"belief kept: '{skill}' has never succeeded on '{device}', so its "
                              f"failures say nothing about the device's state")
-        needed = suspicious_streak(positives / (positives + negatives), self.config["streak"],
+        needed = suspicious_streak(positives / max(positives + negatives, 1),
+                                   self.config["streak"],
                                    max(self.config["streak"], self.config["most"]))
         streak = self.store.failure_streak(device, skill, self.store.device(device).skills)
         if streak < needed:

@@ -3,7 +3,10 @@
 ``drawer.open`` (the paper's pull): open the gripper, reach until contact, back off a little,
 close the gripper, pull. It fails when the grasp fails (the gripper closes fully: nothing held)
 or when the gripper does not travel ``min_travel`` while still holding. ``drawer.close`` pushes
-with the closed gripper and fails unless the tool stays in contact over ``min_travel``.
+with the closed gripper and fails unless the tool stays in contact over ``min_travel``, the push
+ends with the drawer stopping the tool, and — seen in depth once the tool is stowed — nothing
+around where the push ended still stands proud of it (a palm pushing the front's top edge can be
+stopped by the cabinet frame with the drawer still a finger's length open).
 Both hand on the tool tip where the motion ended as ``next_point``.
 """
 from __future__ import annotations
@@ -13,6 +16,9 @@ from typing import ClassVar, Generator
 
 import numpy as np
 
+from perception.cloud import RegisteredCloud
+from perception.errors import PerceptionError
+from perception.frame import Frame
 from skills.api import Outcome, Sensed, Skill, SkillRun, sense
 from skills.builtin._motion import (FORWARD, STANDOFF_X, TRANSIT_SPEED, OutOfTicks, TickBudget,
                                     go_to_start, watch)
@@ -135,17 +141,26 @@ class DrawerClose(_Drawer):
 
     name = "drawer.close"
     complement = "drawer.open"
-    description = "push a drawer front; verified by the tool staying in contact while it travels"
+    description = ("push a drawer front; verified by the tool staying in contact until the drawer "
+                   "stops it, and a look that nothing stands proud where the push ended")
     search_sigma = (0.02, 0.08, 0.05)
-    parameters = _COMMON + (
+    parameters = tuple(p for p in _COMMON if p.name != "min_travel") + (
+        Param("min_travel", float, 0.02, "travel in contact that counts as having closed the "
+              "drawer (m): a drawer left a few centimetres open closes too; the look after "
+              "the push says whether it is shut", 0.005, 0.3),
         Param("push_distance", float, 0.32, "how far past the contact the gripper pushes (m)",
               0.05, 0.4),
         Param("contact_gap", float, 0.1, "contact may drop out this long and still count as "
               "staying in contact (s)", 0.0, 1.0),
         Param("probe", float, 0.03, "after a push that ran its whole way, how far a slow probe "
               "pushes on to feel the closed drawer (m)", 0.005, 0.08),
+        Param("flush_margin", float, 0.02, "after the push, surface this much nearer than where "
+              "the push ended counts as the drawer still open (m; 0 skips the look)", 0.0, 0.1),
+        Param("flush_window", float, 0.06, "half size of the square around where the push "
+              "ended that the look checks (m)", 0.01, 0.1),
     )
     closed_for_reach = True
+    max_ticks = 1200                      # the look after the push
 
     def _after_contact(self, robot: Robot, budget: TickBudget) -> SkillRun:
         """Push while the tool stays in contact and keeps moving."""
@@ -177,22 +192,66 @@ class DrawerClose(_Drawer):
             track["still"], track["x"] = 0, robot.tool_position()[0]
             ended = yield from watch(robot.move_tool(probe, speed=cfg["speed"]), budget, pushing)
             stopped = getattr(ended, "reason", "") == "blocked"
-        after = sense(robot, contact_travel=track["travel"], stopped=float(stopped))
-        next_point = after.tool_position
-        back = robot.tool_position() - 0.05 * FORWARD
+        stop_point = robot.tool_position()
+        look = stopped and track["travel"] >= cfg["min_travel"] and cfg["flush_margin"] > 0
+        # to look, back off far enough that the tool's image falls below the square looked at
+        back = stop_point - (LOOK_CLEARANCE if look else 0.05) * FORWARD
+        if not robot.reachable(back):
+            back = stop_point - 0.05 * FORWARD
         yield from budget.run(robot.move_tool(back, speed=cfg["transit_speed"]))
+        proud = 0.0
+        if look:
+            yield from budget.run(robot.look_at(stop_point))
+            nearest = float(stop_point[0] - robot.tool_position()[0]) - 0.01
+            proud = proud_fraction(robot.capture(), stop_point, cfg["flush_margin"],
+                                   cfg["flush_window"], nearest=nearest)
+        after = sense(robot, contact_travel=track["travel"], stopped=float(stopped), proud=proud)
         ok = self.verify(before, after)
-        ending = "until the drawer stopped against the cabinet" if stopped else \
-            "without the drawer stopping (not closed)"
-        return Outcome(ok, next_point, f"pushed {after.values['contact_travel'] * 100:.1f} cm "
-                                       f"in contact, {ending}")
+        if not stopped:
+            ending = "without the drawer stopping (not closed)"
+        elif proud > PROUD_LIMIT:
+            ending = (f"stopped, but {proud:.0%} of the surface around the stop stands "
+                      f"{cfg['flush_margin'] * 100:.0f}+ cm proud of it (not closed)")
+        else:
+            ending = "until the drawer stopped against the cabinet"
+        return Outcome(ok, stop_point, f"pushed {track['travel'] * 100:.1f} cm in contact, "
+                                       f"{ending}")
 
     def verify(self, before: Sensed, after: Sensed) -> bool:
         """The tool stayed in contact while it travelled at least ``min_travel``, and the push
         ended with the drawer stopping the tool (it hit its closed end stop)."""
         return bool(before.contact
                     and after.values.get("contact_travel", 0.0) >= self.config["min_travel"]
-                    and after.values.get("stopped", 0.0) > 0.5)
+                    and after.values.get("stopped", 0.0) > 0.5
+                    and after.values.get("proud", 0.0) <= PROUD_LIMIT)
+
+
+PROUD_LIMIT = 0.25
+"""Above this fraction of the looked-at square standing proud, the drawer did not close."""
+
+
+LOOK_CLEARANCE = 0.15
+"""Metres the tool backs off from where a push stopped before the look."""
+
+
+def proud_fraction(frame: Frame, stop_point: np.ndarray, margin: float, half: float, *,
+                   nearest: float = 0.14) -> float:
+    """The fraction of the depth points in a square of half size ``half`` (base y, z) around
+    ``stop_point`` that lie more than ``margin`` nearer the robot than it (base x) — 0 when the
+    square holds too few points to say (a handle the sensor cannot see, a view from the side).
+
+    Points more than ``nearest`` nearer (the tool itself) or 10 cm beyond (the room) are
+    something else."""
+    try:
+        cloud = RegisteredCloud.from_frame(frame)
+    except PerceptionError:
+        return 0.0
+    d = cloud.points - np.asarray(stop_point, float)
+    near = (np.abs(d[:, 1]) <= half) & (np.abs(d[:, 2]) <= half) \
+        & (d[:, 0] > -nearest) & (d[:, 0] < 0.10)
+    if near.sum() < 20:
+        return 0.0
+    return float(np.mean(d[near, 0] < -margin))
 
 
 def _reachable_push(robot: Robot, start: np.ndarray, distance: float) -> float:
