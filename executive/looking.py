@@ -159,14 +159,12 @@ def _locate(store, settings, device: str, skill: str, frame, cloud, believed: np
 
 
 def _success_offset(handles, device: str, skill: str) -> np.ndarray:
-    """Where the skill's successes lie, on average, relative to the located reference (zero
-    before the first success, or unless the settings centre the prior on them)."""
+    """Where the skill's successes lie, on average, relative to the located reference, as the
+    classifier weighs them (zero before the first success, or unless the settings centre the
+    prior on them)."""
     if not handles["settings"].centre_on_successes:
         return np.zeros(3)
-    points, references, labels = handles["store"].example_positions(device, skill)
-    geometry = (points - references)[labels == 1]
-    geometry = geometry[np.all(np.isfinite(geometry), axis=1)]
-    return geometry.mean(axis=0) if len(geometry) else np.zeros(3)
+    return handles["models"].success_offset(device, skill)
 
 
 def _extractor(store, settings, device: str, skill: str, frame) -> Any:

@@ -193,6 +193,27 @@ class SkillModels:
             raw = None if raw is None else raw[keep]
         return raw, geometry, y, origins
 
+    def success_offset(self, device: str, skill: str) -> np.ndarray:
+        """Where the skill's own successes lie relative to the device's located reference, on
+        average (zero before the first) — each weighted as the classifier weighs it, so that
+        old successes that runtime failures have since contradicted (an arm that drifted)
+        stop pulling the centre of the next search back to where the skill used to work."""
+        points, references, y, origins = self.store.example_places(device, skill,
+                                                                   located_only=True)
+        geometry = points - references
+        keep = np.all(np.isfinite(geometry), axis=1)
+        geometry, y, origins = geometry[keep], y[keep], origins[keep]
+        wins = y == 1
+        if not wins.any():
+            return np.zeros(3)
+        weights = supersede_weights(geometry, y, radius=self.supersede_radius,
+                                    factor=self.supersede_factor,
+                                    forget_radius=self.forget_radius,
+                                    superseding=origins == "runtime")[wins]
+        if np.all(weights == 1.0):
+            return geometry[wins].mean(axis=0)
+        return np.average(geometry[wins], axis=0, weights=weights)
+
     def borrowed(self, device: str, skill: str):
         """The examples borrowed from other devices of this device's kind (none without a
         prior source, for a device the store does not know, or for a kind not in

@@ -25,14 +25,21 @@ def test_a_flip_mid_training_is_noticed_and_never_trained_on(session, monkeypatc
     """Flip the rocker after the first practice visit: the flip's failures end up marked
     wrong_state within BELIEF_STREAK[1] labels, none is usable, and training goes on learning."""
     ready_log = []                               # per execution: was the switch ready for it?
-    start = act_module.Act.start
+    state_at_start, moved = [], []               # ... and did the execution flip it anyway?
+    start, finish = act_module.Act.start, act_module.Act.finish
 
     def observed_start(node):
         on = session.world.ground_truth(DEVICE)["on"]
         ready_log.append(on != (node.config["skill"] == ON))
+        state_at_start.append(on)
         return start(node)
 
+    def observed_finish(node, outcome):
+        moved.append(session.world.ground_truth(DEVICE)["on"] != state_at_start[-1])
+        return finish(node, outcome)
+
     monkeypatch.setattr(act_module.Act, "start", observed_start)
+    monkeypatch.setattr(act_module.Act, "finish", observed_finish)
     api.tour(session, DEVICE)
     flipped_at = []
 
@@ -46,8 +53,10 @@ def test_a_flip_mid_training_is_noticed_and_never_trained_on(session, monkeypatc
     store = session.store
     examples = sorted(store.examples(DEVICE, ON) + store.examples(DEVICE, OFF),
                       key=lambda e: e.id)
-    assert len(examples) == len(ready_log)
-    made = list(zip(examples, ready_log))
+    assert len(examples) == len(ready_log) == len(moved)
+    # a failure from the wrong state that flipped the switch all the same (a rocker pressed
+    # on its other half) is a true label of that point: the flip did not cause it
+    made = [(e, ready or flipped) for e, ready, flipped in zip(examples, ready_log, moved)]
     after = made[flipped_at[0]:]
     caused = [e for e, ready in after if not ready and not e.label]
     assert caused, "the flip must have made the robot act from the wrong state"

@@ -62,8 +62,10 @@ def test_tour_fails_clearly_when_a_success_never_comes(session):
 
 
 def _shutting_pair():
-    """on/off skills of a device with a state: 'off' fails on a device that is off, and its
-    failures shut the device (a push the cabinet stopped half-way leaves the drawer shut)."""
+    """on/off skills of a device with a state: each succeeds when the device is in the other
+    state ('on' only above z = 0.97 m: the tour needs a failure of it), except that the first
+    'off' fails and shuts the device all the same (a push the cabinet stopped half-way leaves
+    the drawer shut). ``log`` lists (skill, succeeded)."""
     from skills.api import Outcome, Skill
     device = {"on": False}
 
@@ -74,11 +76,11 @@ def _shutting_pair():
 
         def run(self, robot, point):
             yield
-            type(self).log.append(self.name)
             wants_on = self.name.endswith(".on")
-            ok = device["on"] != wants_on and (not wants_on or point[2] > 1.0) \
-                and (wants_on or len([n for n in self.log if n.endswith(".off")]) > 1)
+            ok = device["on"] != wants_on and (not wants_on or point[2] > 0.97) \
+                and (wants_on or any(name == OFF for name, _ in self.log))
             device["on"] = wants_on if ok else (False if not wants_on else device["on"])
+            type(self).log.append((self.name, ok))
             return Outcome(ok, point, "changed" if ok else "did not change")
 
         def verify(self, before, after):
@@ -92,8 +94,8 @@ def _shutting_pair():
 def test_the_tour_tries_its_first_skill_again_when_the_complement_keeps_failing(session):
     """The complement's first try fails and shuts the device; every later try must fail until
     the first skill runs again. After TOUR_BELIEF_STREAK failures in a row the tour tries the
-    first skill once: it succeeds, those failures are marked wrong_state, the complement then
-    succeeds and the tour ends long before its 100 complement tries."""
+    first skill once: it succeeds, those failures are marked wrong_state (never trained on),
+    and the complement's next try succeeds — instead of up to 100 tries that cannot."""
     from executive.subtrees import TOUR_BELIEF_STREAK
     pair = _shutting_pair()
     session["registry"] = SkillRegistry.from_classes(pair)
@@ -101,14 +103,12 @@ def test_the_tour_tries_its_first_skill_again_when_the_complement_keeps_failing(
     result, _, _ = run(session, tour(env, DEVICE), origin="tour")
     assert result.ok, result
     log = pair[0].log
-    first_on = log.index(ON)
-    streak = log[first_on + 1:first_on + 1 + TOUR_BELIEF_STREAK]
-    assert streak == [OFF] * TOUR_BELIEF_STREAK, log
-    assert log[first_on + 1 + TOUR_BELIEF_STREAK] == ON, log    # the belief check
-    assert len(log) < 30, log
+    first = next(i for i, (name, ok) in enumerate(log) if name == ON and ok)
+    k = TOUR_BELIEF_STREAK
+    assert log[first + 1:first + 1 + k] == [(OFF, False)] * k, log
+    assert log[first + 1 + k:first + 3 + k] == [(ON, True), (OFF, True)], log
     store = session["store"]
-    assert len(store.examples(DEVICE, OFF, status="wrong_state")) >= TOUR_BELIEF_STREAK - 1
-    assert store.counts(DEVICE, OFF)[1] >= 1
+    assert len(store.examples(DEVICE, OFF, status="wrong_state")) >= k - 1
 
 
 def test_retry_after_failure_records_and_reselects_from_the_same_capture(session):

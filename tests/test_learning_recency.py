@@ -104,3 +104,31 @@ def test_skill_models_let_runtime_failures_override_old_practice_successes(tmp_p
         assert off.decision_function(at_spot)[0] > on.decision_function(at_spot)[0] + 0.3
         # the region that did not change is still predicted to succeed
         assert on.decision_function(space.transform(None, elsewhere[None], None))[0] > 0
+
+
+def test_the_success_centre_follows_the_successes_runtime_failures_left_standing(tmp_path):
+    """After a drift, runtime failures where practice succeeded pull the centre of the next
+    search (SkillModels.success_offset) towards the successes they did not contradict; without
+    runtime labels it is the plain mean of the successes."""
+    rng = np.random.default_rng(3)
+    ref = np.array([0.6, 0.0, 1.0])
+    old, new = np.array([0.0, 0.0, 0.0]), np.array([0.0, 0.0, 0.02])
+    with DeviceStore.open(tmp_path / "s.db") as store:
+        def add(centre, label, origin, n):
+            for _ in range(n):
+                g = centre + rng.normal(0.0, 0.001, 3)
+                store.append("sw", "up", Example(np.zeros(4), label, ref + g, origin=origin,
+                                                 reference=ref))
+        add(old, 1, "practice", 12)
+        add(old + [0, 0, 0.03], 0, "practice", 6)
+        space = FeatureSpace("geometry", 0.006)
+        models = SkillModels(store, space, supersede_radius=0.015, supersede_factor=0.2)
+        plain = models.success_offset("sw", "up")
+        wins = [e.point - ref for e in store.examples("sw", "up") if e.label]
+        assert plain == pytest.approx(np.mean(wins, axis=0))
+        add(old, 0, "runtime", 3)                  # the arm drifted: the old spot fails now
+        add(new, 1, "runtime", 3)
+        drifted = models.success_offset("sw", "up")
+        unweighted = SkillModels(store, space, supersede_radius=0.0).success_offset("sw", "up")
+        assert drifted[2] > unweighted[2] + 0.005
+        assert drifted[2] > 0.01                   # most of the way to where it works now
