@@ -69,9 +69,10 @@ class Settings:
     drawer's handle lies says little about another's (BENCHMARKS.md, the priors table).
 
     Lifelong: a runtime label down-weights older labels it contradicts within
-    ``supersede_radius`` m by ``supersede_factor`` (paper: radius 0, off); ``forget_radius`` > 0
-    drops them instead; ``training_window`` (0: all) fits on the newest ``training_window // 2``
-    successes and as many failures only.
+    ``supersede_radius`` m by ``supersede_factor`` (paper: radius 0, off); ``forget_radius``
+    (> ``supersede_radius``) down-weights every older label within it, of either class; the
+    centre of the next search weighs the successes the same way; ``training_window`` (0: all)
+    fits on the newest ``training_window // 2`` successes and as many failures only.
     """
 
     candidates_practice: int = 3000
