@@ -128,6 +128,18 @@ def test_going_home_backs_out_through_the_open_side_first():
     assert np.allclose(robot.calls_to("move_tool")[0].args[0], [0.50, 0.0, 1.0])
 
 
+def test_going_home_backs_out_as_far_as_the_arm_reaches_when_the_full_clearance_is_beyond_it():
+    """With the zone's open face where the arm can barely reach (0.52 m here, and nothing
+    nearer than 0.505 m reachable), the retreat takes a smaller clearance instead of none:
+    the tool still leaves through the open face before it stows."""
+    robot = robot_at([0.6, 0.0, 1.0], reachable_fn=lambda p: p[0] >= 0.505)
+    guard = ZoneGuard(robot, ZONE)
+    result, _ = drive(guard.move_tool_home())
+    assert guard.violations == []
+    retreat = robot.calls_to("move_tool")[0].args[0]
+    assert 0.505 <= retreat[0] < 0.52, retreat
+
+
 class SlidesOutTheTop(Skill):
     """Reaches the point, slides 20 cm up, and reports success."""
 

@@ -4,8 +4,8 @@
 close the gripper, pull. It fails when the grasp fails (the gripper closes fully: nothing held)
 or when the gripper does not travel ``min_travel`` while still holding. ``drawer.close`` pushes
 with the closed gripper and fails unless the tool stays in contact over ``min_travel``, the push
-ends with the drawer stopping the tool, and — seen in depth once the tool is stowed — nothing
-around where the push ended still stands proud of it (a palm pushing the front's top edge can be
+ends with the drawer stopping the tool, and — seen in depth once the tool has backed off —
+nothing around where the push ended still stands proud of it (a palm pushing the front's top edge can be
 stopped by the cabinet frame with the drawer still a finger's length open).
 Both hand on the tool tip where the motion ended as ``next_point``.
 """
@@ -218,8 +218,10 @@ class DrawerClose(_Drawer):
                                        f"{ending}")
 
     def verify(self, before: Sensed, after: Sensed) -> bool:
-        """The tool stayed in contact while it travelled at least ``min_travel``, and the push
-        ended with the drawer stopping the tool (it hit its closed end stop)."""
+        """The tool stayed in contact while it travelled at least ``min_travel``, the push
+        ended with the drawer stopping the tool (it hit its closed end stop), and the look
+        afterwards found at most ``PROUD_LIMIT`` of the surface around the stop standing
+        proud (``proud``: 0 when the look was skipped)."""
         return bool(before.contact
                     and after.values.get("contact_travel", 0.0) >= self.config["min_travel"]
                     and after.values.get("stopped", 0.0) > 0.5
