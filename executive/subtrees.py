@@ -218,40 +218,51 @@ def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.0
     point, as practice's belief check does: a push that shut the drawer although it failed
     leaves the complement nothing to do until the drawer is open again; on a switch already up
     the try fails and is marked wrong_state (never trained on), and the complement goes on.
-    After ``swap_tries`` failures in a row the first skill is tried again from the start. The
+    After ``swap_tries`` failures in a row (or a capture of the complement that failed) the next
+    attempt goes on with the complement while the first skill's success is the last one. The
     complement's failures are recorded when they happen; some complements hardly ever fail near
     the hint (an open drawer closes wherever it is pushed), and waiting for one would never end.
 
     As in the paper, both skills sample around the user's hint — not the complement around the
     handed-over point, where a drawer always closes and the tour would never see it fail."""
     first, second = env.pair(device)
+    def swap() -> Seq:
+        return Seq(f"swap to {second}", memory=True, children=[
+            Perceive(device=device, skill=second, reference="device", sigma=sigma,
+                     purpose="tour"),
+            Retry(f"retry {second} (≤{swap_tries} tries)", Selector(
+                f"{second}, else look again", memory=True, children=[
+                    attempt(device, second, strategy, "tour"),
+                    # a push stopped half-way may have shut the drawer: every
+                    # TOUR_BELIEF_STREAK failures in a row, the first skill is tried once
+                    # (its failure marked wrong_state, never trained on)
+                    Seq(f"{first} once, if {second} keeps failing", memory=True, children=[
+                        FailureIsSuccess(f"{first} tried", check_belief(
+                            env, device, second, streak=(TOUR_BELIEF_STREAK,) * 2,
+                            purpose="tour", origin="tour", before_success=True)),
+                        Failure(name="belief checked")]),
+                    # a failed try may have moved the device (a push stopped half-way):
+                    # the next one starts from a fresh capture, not a stale one
+                    Seq("look again", memory=True, children=[
+                        Perceive(device=device, skill=second, reference="device",
+                                 sigma=sigma, purpose="tour"),
+                        Failure(name="tried from a fresh capture next")])]),
+                  num_failures=min(swap_tries, max_attempts))])
+
     one = Seq(f"tour attempt {first}", memory=True, children=[
-        SelectPoint(device=device, skill=first, strategy=strategy),
-        Act(device=device, skill=first),
-        Record(device=device, skill=first, origin="tour"),
-        Selector("swap on success", memory=True, children=[
-            Inverter("failed?", Verify(device=device, skill=first)),
-            Seq(f"swap to {second}", memory=True, children=[
-                Perceive(device=device, skill=second, reference="device", sigma=sigma,
-                         purpose="tour"),
-                Retry(f"retry {second} (≤{swap_tries} tries)", Selector(
-                    f"{second}, else look again", memory=True, children=[
-                        attempt(device, second, strategy, "tour"),
-                        # a push stopped half-way may have shut the drawer: every
-                        # TOUR_BELIEF_STREAK failures in a row, the first skill is tried once
-                        # (its failure marked wrong_state, never trained on)
-                        Seq(f"{first} once, if {second} keeps failing", memory=True, children=[
-                            FailureIsSuccess(f"{first} tried", check_belief(
-                                env, device, second, streak=(TOUR_BELIEF_STREAK,) * 2,
-                                purpose="tour", origin="tour", before_success=True)),
-                            Failure(name="belief checked")]),
-                        # a failed try may have moved the device (a push stopped half-way):
-                        # the next one starts from a fresh capture, not a stale one
-                        Seq("look again", memory=True, children=[
-                            Perceive(device=device, skill=second, reference="device",
-                                     sigma=sigma, purpose="tour"),
-                            Failure(name="tried from a fresh capture next")])]),
-                      num_failures=min(swap_tries, max_attempts))])]),
+        Selector(f"{first}, unless it succeeded last", memory=True, children=[
+            Seq(f"{first} and swap on success", memory=True, children=[
+                Applicable(device=device, skill=first),
+                SelectPoint(device=device, skill=first, strategy=strategy),
+                Act(device=device, skill=first),
+                Record(device=device, skill=first, origin="tour"),
+                Selector("swap on success", memory=True, children=[
+                    Inverter("failed?", Verify(device=device, skill=first)),
+                    swap()])]),
+            # the first skill's success left the device where the complement starts (its
+            # swap ran out of tries, or a capture failed): go on with the complement — the
+            # first skill cannot succeed on a drawer that is already open
+            swap()]),
         Labelled(device=device, skill=first),
         Labelled(device=device, skill=second, negatives=0)])
     return Seq(f"tour {device}", memory=True, children=[

@@ -45,7 +45,7 @@ def test_tour_runs_the_pair_until_it_has_the_labels_to_start_learning(session):
     assert result.ok
     order = leaf_order(tracer)
     assert order[:3] == ["register_device", "nav_to_device", "perceive"]
-    assert order[3:7] == ["select_point", "act", "record", "verify"]
+    assert order[3:8] == ["applicable", "select_point", "act", "record", "verify"]
     neg, pos = session["store"].counts(DEVICE, ON)
     assert neg >= 1 and pos >= 1
     assert session["store"].counts(DEVICE, OFF)[1] >= 1
@@ -61,11 +61,12 @@ def test_tour_fails_clearly_when_a_success_never_comes(session):
     assert session["store"].counts(DEVICE, ON) == (4, 0)
 
 
-def _shutting_pair():
+def _shutting_pair(off_fails: int = 1):
     """on/off skills of a device with a state: each succeeds when the device is in the other
     state ('on' only above z = 0.97 m: the tour needs a failure of it), except that the first
     'off' fails and shuts the device all the same (a push the cabinet stopped half-way leaves
-    the drawer shut). ``log`` lists (skill, succeeded)."""
+    the drawer shut) — or, with ``off_fails`` > 1, the first that many fail and leave it on.
+    ``log`` lists (skill, succeeded)."""
     from skills.api import Outcome, Skill
     device = {"on": False}
 
@@ -77,9 +78,13 @@ def _shutting_pair():
         def run(self, robot, point):
             yield
             wants_on = self.name.endswith(".on")
+            offs = sum(name == OFF for name, _ in self.log)
             ok = device["on"] != wants_on and (not wants_on or point[2] > 0.97) \
-                and (wants_on or any(name == OFF for name, _ in self.log))
-            device["on"] = wants_on if ok else (False if not wants_on else device["on"])
+                and (wants_on or offs >= off_fails)
+            if ok:
+                device["on"] = wants_on
+            elif not wants_on and off_fails == 1:
+                device["on"] = False
             type(self).log.append((self.name, ok))
             return Outcome(ok, point, "changed" if ok else "did not change")
 
@@ -109,6 +114,20 @@ def test_the_tour_tries_its_first_skill_again_when_the_complement_keeps_failing(
     assert log[first + 1 + k:first + 3 + k] == [(ON, True), (OFF, True)], log
     store = session["store"]
     assert len(store.examples(DEVICE, OFF, status="wrong_state")) >= k - 1
+
+
+def test_when_the_complement_ran_out_of_tries_the_tour_goes_on_with_it(session):
+    """A swap that runs out of tries leaves the device where the first skill put it. The next
+    attempt goes on with the complement instead of the first skill, which cannot succeed
+    there (a drawer already open): the tour ends within a few attempts."""
+    pair = _shutting_pair(off_fails=4)
+    session["registry"] = SkillRegistry.from_classes(pair)
+    env = BuildEnv(session["home"], session["registry"])
+    result, _, _ = run(session, tour(env, DEVICE, max_attempts=6, swap_tries=3), origin="tour")
+    assert result.ok, pair[0].log
+    log = pair[0].log
+    first = next(i for i, (name, ok) in enumerate(log) if name == ON and ok)
+    assert log[first + 1:first + 6] == [(OFF, False)] * 4 + [(OFF, True)], log
 
 
 def test_retry_after_failure_records_and_reselects_from_the_same_capture(session):
