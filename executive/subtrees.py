@@ -354,8 +354,8 @@ TOUR = Subtree(
            high=0.5),
      Param("strategy", str, "explore", "how the tour picks its tries (the paper: random; any "
            "registered query strategy)", choices=LEARNING_STRATEGIES),
-     Param("swap_tries", int, 100, "complement executions in a row before the first skill is "
-           "tried again", low=1, high=1000)),
+     Param("swap_tries", int, 100, "complement executions in a row before the attempt ends "
+           "(the next one goes on with the complement)", low=1, high=1000)),
     lambda env, **c: tour(env, **c))
 
 SUBTREES: dict[str, Subtree] = {s.kind: s for s in (

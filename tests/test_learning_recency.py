@@ -76,6 +76,14 @@ def test_radius_zero_or_a_single_example_gives_all_ones():
     assert supersede_weights(_line(0.0), [1], radius=0.01, factor=0.2) == pytest.approx([1.0])
 
 
+def _add_examples(store, rng, ref, centre, label, origin, n):
+    """``n`` examples of sw/up within ~1 mm of ``centre`` (relative to the located ``ref``)."""
+    for _ in range(n):
+        g = centre + rng.normal(0.0, 0.001, 3)
+        store.append("sw", "up", Example(np.zeros(4), label, ref + g, origin=origin,
+                                         reference=ref))
+
+
 def test_skill_models_let_runtime_failures_override_old_practice_successes(tmp_path):
     """In a geometry SkillModels, runtime failures where practice succeeded turn the prediction
     there to failure with superseding on, while without it the old successes still count."""
@@ -87,10 +95,7 @@ def test_skill_models_let_runtime_failures_override_old_practice_successes(tmp_p
     path = tmp_path / "s.db"
     with DeviceStore.open(path) as store:
         def add(centre, label, origin, n):
-            for _ in range(n):
-                g = centre + rng.normal(0.0, 0.001, 3)
-                store.append("sw", "up", Example(np.zeros(4), label, ref + g, origin=origin,
-                                                 reference=ref))
+            _add_examples(store, rng, ref, centre, label, origin, n)
         add(spot, 1, "practice", 6)
         add(elsewhere, 1, "practice", 6)
         add(far, 0, "practice", 6)
@@ -115,10 +120,7 @@ def test_the_success_centre_follows_the_successes_runtime_failures_left_standing
     old, new = np.array([0.0, 0.0, 0.0]), np.array([0.0, 0.0, 0.02])
     with DeviceStore.open(tmp_path / "s.db") as store:
         def add(centre, label, origin, n):
-            for _ in range(n):
-                g = centre + rng.normal(0.0, 0.001, 3)
-                store.append("sw", "up", Example(np.zeros(4), label, ref + g, origin=origin,
-                                                 reference=ref))
+            _add_examples(store, rng, ref, centre, label, origin, n)
         add(old, 1, "practice", 12)
         add(old + [0, 0, 0.03], 0, "practice", 6)
         space = FeatureSpace("geometry", 0.006)
