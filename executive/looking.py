@@ -39,7 +39,8 @@ class LookRequest:
     (the point a complement handed over); ``sigma`` replaces the skill's search σ (a number for
     a spherical prior; ``sigma_scale`` scales the skill's σ); ``fit_basis`` fits and stores the
     PCA basis on this capture (the tour); ``on_device`` samples only on and next to the device
-    found in this capture.
+    found in this capture — around ``device_near`` (base frame) when given, else around the
+    located reference.
     """
 
     device: str
@@ -51,6 +52,7 @@ class LookRequest:
     pose_id: int | None = None
     on_device: bool = False
     sigma_scale: float = 1.0
+    device_near: np.ndarray | None = None
 
 
 def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None, Capture]:
@@ -80,7 +82,8 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
     region = None
     if request.on_device:
         from perception.device_region import find_device
-        region = find_device(frame, cloud, located, seed=int(handles["rng"].integers(2 ** 31)))
+        near = located if request.device_near is None else np.asarray(request.device_near, float)
+        region = find_device(frame, cloud, near, seed=int(handles["rng"].integers(2 ** 31)))
     if request.centre is not None:
         centre = np.asarray(request.centre, float)
     elif region is not None and region.found:
@@ -92,11 +95,17 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
     centre = _in_view(cloud, [centre, located, believed], sigma,
                       settings.max_reference_offset, device)
     allowed = region.near if region is not None and region.found else None
+    in_zone = _in_zone(handles, device, cloud) if settings.candidates_in_zone else None
+    if in_zone is not None:
+        allowed = in_zone if allowed is None else allowed & in_zone
+        if region is not None and region.found and not allowed.any():
+            allowed = in_zone           # the region found lies outside the zone: not the device
     indices = sample_candidates(cloud, centre, sigma, request.count, handles["rng"],
                                 allowed=allowed)
     if len(indices) < 2:
+        where = " inside its safe zone" if in_zone is not None else ""
         raise PerceptionError(f"only {len(indices)} candidate point(s) near the reference "
-                              f"of '{device}'")
+                              f"of '{device}'{where}")
     raw = np.asarray(_extractor(store, settings, device, skill, frame)
                      .compute(frame.rgb, cloud.pixels[indices]))
     basis = _basis(handles, request, raw, frame)
@@ -105,6 +114,17 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
     features = space.transform(raw, geometry, basis)
     return Capture(frame, cloud, centre, np.asarray(indices), raw, features, request.pose_id,
                    located=located, located_score=score, shift=shift)
+
+
+def _in_zone(handles, device: str, cloud) -> np.ndarray | None:
+    """Which cloud points lie inside the device's safe zone, placed by the pose belief (None:
+    the device has no zone, or there is no home)."""
+    home = handles.get("home")
+    spec = home.devices.get(device) if home is not None else None
+    zone = getattr(spec, "safe_zone", None)
+    if zone is None:
+        return None
+    return zone.in_base(handles["robot"].estimated_pose()).inside(cloud.points)
 
 
 def _in_view(cloud, centres: list[np.ndarray], sigma, limit: float, device: str

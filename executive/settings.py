@@ -40,8 +40,12 @@ class Settings:
     first capture, in every capture (``localize_search`` / ``localize_refine``: coarse and fine
     search radii, m) instead of trusting the base's pose belief; ``tour_on_device`` (False)
     samples the tour's tries on the device's own region (open3d plane + clusters) rather than
-    around the hint; ``centre_on_successes`` (False) centres later captures on where the skill
-    succeeded before; ``runtime_sigma_scale`` (1) shrinks the search prior at execution.
+    around the hint — with ``tour_near_handoff`` (False) the region found around the point the
+    other skill of the pair handed over (where an open drawer's front now is), not around the
+    located reference; ``centre_on_successes`` (False) centres later captures on where the skill
+    succeeded before; ``runtime_sigma_scale`` (1) shrinks the search prior at execution;
+    ``candidates_in_zone`` (False) samples candidates only inside the device's safe zone as the
+    pose belief places it (the skill refuses a target outside it: no label, no motion).
 
     What the classifier sees: ``classifier_features`` — ``"appearance"`` (the paper: PCA of the
     multi-scale patch features), ``"geometry"`` (where the candidate lies relative to the
@@ -99,6 +103,8 @@ class Settings:
     min_per_class: int = 5
     tour_strategy: str = "explore"
     tour_on_device: bool = True
+    tour_near_handoff: bool = True
+    candidates_in_zone: bool = True
     centre_on_successes: bool = True
     explore_spacing: float = 0.015
     strategy_options: dict = field(default_factory=dict)

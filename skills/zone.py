@@ -52,8 +52,12 @@ class SafeZone:
 
     def contains_map(self, point_map: np.ndarray) -> bool:
         """Whether a point (in the zone's frame, the map for a home's zones) lies in the box."""
-        local = self._local(np.asarray(point_map, float)[:3])
-        return bool(np.all(np.abs(local) <= np.asarray(self.half_extents, float) + 1e-9))
+        return bool(self.inside(np.asarray(point_map, float)[:3]))
+
+    def inside(self, points: np.ndarray) -> np.ndarray:
+        """For each point (..., 3), in the zone's own frame, whether it lies in the box."""
+        local = self._local(points)
+        return np.all(np.abs(local) <= np.asarray(self.half_extents, float) + 1e-9, axis=-1)
 
     def contains_base(self, point_base: np.ndarray, robot_pose: Pose2D) -> bool:
         """Whether a base-frame point lies in the box, for a robot believed at ``robot_pose``."""

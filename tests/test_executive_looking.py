@@ -58,3 +58,46 @@ def test_an_open_drawers_landmark_is_cut_around_its_front_and_found_after_the_ba
     moved_by = second.located - first.located
     assert second.located_score is not None
     assert np.linalg.norm(moved_by - np.array([0.0, -0.03, 0.0])) < 0.01, moved_by
+
+
+def _front_in_base(session, opening: float) -> np.ndarray:
+    """Where the open drawer's front is, in the base frame of the robot at its parking pose
+    (from the home file's hint and the zone's outward normal: test geometry, not perception)."""
+    from executive.looking import map_to_base
+    stop, spec = session.home.tour_stop(DEVICE), session.home.devices[DEVICE]
+    front = np.asarray(stop.hint, float) + opening * np.asarray(spec.safe_zone.outward, float)
+    return map_to_base(front, stop.parking_pose)
+
+
+def test_candidates_are_drawn_only_inside_the_safe_zone_unless_the_setting_is_off(session):
+    """A wide search prior reaches past the device's safe zone; with ``candidates_in_zone`` every
+    candidate lies inside the zone as the pose belief places it (the skill would refuse the
+    others), without it some do not."""
+    _register(session)
+    stop, zone = session.home.tour_stop(DEVICE), session.home.devices[DEVICE].safe_zone
+    session.world.place_robot(stop.parking_pose)
+    inside = {}
+    for setting in (True, False):
+        session.settings.candidates_in_zone = setting
+        handles = dict(session.handles(), rng=np.random.default_rng(2))
+        capture = finish(look(handles, LookRequest(DEVICE, "drawer.open", 300, sigma=0.3,
+                                                   fit_basis=True)))
+        inside[setting] = zone.in_base(session.robot.estimated_pose()).inside(capture.points)
+    assert inside[True].all() and len(inside[True]) >= 100
+    assert not inside[False].all()
+
+
+def test_the_tour_samples_the_device_found_near_the_handed_over_point(session):
+    """``device_near`` (the point the other skill handed over: where the drawer.open pull left
+    the front) is where the tour looks for the device's region: the candidates lie on the open
+    front, 20 cm in front of the hint, not on the cabinet around it."""
+    _register(session)
+    stop = session.home.tour_stop(DEVICE)
+    session.world.set_device_state(DEVICE, open=0.2)
+    session.world.place_robot(stop.parking_pose)
+    front = _front_in_base(session, 0.2)
+    handles = dict(session.handles(), rng=np.random.default_rng(1))
+    capture = finish(look(handles, LookRequest(DEVICE, "drawer.close", 60, fit_basis=True,
+                                               on_device=True, device_near=front)))
+    depth = np.abs((capture.points - front)[:, 0])      # the hint lies 3 cm inside the front
+    assert np.all(depth < 0.06), np.round(capture.points[:5], 3)

@@ -46,6 +46,8 @@ class Perceive(GeneratorNode):
         centre = None
         if self.config["reference"] == "handoff" and state.handoff is not None:
             centre = np.asarray(state.handoff, float)
+        on_device = self.config["purpose"] == "tour" and settings.tour_on_device
+        near = state.handoff if on_device and settings.tour_near_handoff else None
         purpose = self.config["purpose"]
         count = self.config["count"] or (settings.candidates_runtime if purpose == "runtime"
                                          else settings.candidates_practice)
@@ -57,8 +59,8 @@ class Perceive(GeneratorNode):
                                               pose_id=pose_id,
                                               sigma_scale=settings.runtime_sigma_scale
                                               if purpose == "runtime" else 1.0,
-                                              on_device=purpose == "tour"
-                                              and settings.tour_on_device))
+                                              on_device=on_device,
+                                              device_near=near))
 
     def finish(self, capture: Capture) -> Status:
         state = self.context.state(self.config["device"], self.config["skill"])
