@@ -53,6 +53,19 @@ def test_the_zone_in_a_robots_base_frame_gives_the_same_excursions():
     assert np.isclose(np.linalg.norm(zone.in_base(pose).outward), 1.0)
 
 
+def test_inside_tells_each_point_what_contains_base_tells_one():
+    """The vectorised membership (candidates drawn inside the zone) agrees point by point with
+    the check a skill's target gets, and the open side is not inside."""
+    zone = SafeZone((2.0, 1.0, 1.1), (0.1, 0.2, 0.15), yaw=0.7,
+                    outward=(np.cos(0.7), np.sin(0.7), 0.0))
+    pose = Pose2D(1.2, 0.4, 0.5)
+    base = np.random.default_rng(1).uniform([0.2, -0.6, 0.8], [1.2, 0.6, 1.4], (400, 3))
+    inside = zone.in_base(pose).inside(base)
+    assert inside.any() and not inside.all()
+    assert inside.tolist() == [zone.contains_base(p, pose) for p in base]
+    assert not ZONE.inside(np.array([0.30, 0.0, 1.0]))          # beyond the open face
+
+
 def test_a_move_inside_the_zone_runs_as_asked():
     """A segment that stays in the zone reaches its target; nothing is recorded."""
     robot = robot_at([0.55, 0.0, 1.0])
