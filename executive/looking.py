@@ -40,7 +40,7 @@ class LookRequest:
     a spherical prior; ``sigma_scale`` scales the skill's σ); ``fit_basis`` fits and stores the
     PCA basis on this capture (the tour); ``on_device`` samples only on and next to the device
     found in this capture — around ``device_near`` (base frame) when given, else around the
-    located reference.
+    located reference; ``in_zone`` draws candidates only inside the device's safe zone.
     """
 
     device: str
@@ -53,6 +53,7 @@ class LookRequest:
     on_device: bool = False
     sigma_scale: float = 1.0
     device_near: np.ndarray | None = None
+    in_zone: bool = False
 
 
 def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None, Capture]:
@@ -95,7 +96,7 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
     centre = _in_view(cloud, [centre, located, believed], sigma,
                       settings.max_reference_offset, device)
     allowed = region.near if region is not None and region.found else None
-    in_zone = _in_zone(handles, device, cloud) if settings.candidates_in_zone else None
+    in_zone = _in_zone(handles, device, cloud) if request.in_zone else None
     if in_zone is not None:
         allowed = in_zone if allowed is None else allowed & in_zone
         if region is not None and region.found and not allowed.any():

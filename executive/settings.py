@@ -44,8 +44,10 @@ class Settings:
     other skill of the pair handed over (where an open drawer's front now is), not around the
     located reference; ``centre_on_successes`` (False) centres later captures on where the skill
     succeeded before; ``runtime_sigma_scale`` (1) shrinks the search prior at execution;
-    ``candidates_in_zone`` (False) samples candidates only inside the device's safe zone as the
-    pose belief places it (the skill refuses a target outside it: no label, no motion).
+    ``candidates_in_zone`` (False) samples the tour's and practice's candidates only inside the
+    device's safe zone as the pose belief places it (the skill refuses a target outside it: no
+    label, no motion); execution samples as before, since a predicted failure beyond the zone's
+    edge still tells it where the success region ends.
 
     What the classifier sees: ``classifier_features`` — ``"appearance"`` (the paper: PCA of the
     multi-scale patch features), ``"geometry"`` (where the candidate lies relative to the

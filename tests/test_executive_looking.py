@@ -69,19 +69,18 @@ def _front_in_base(session, opening: float) -> np.ndarray:
     return map_to_base(front, stop.parking_pose)
 
 
-def test_candidates_are_drawn_only_inside_the_safe_zone_unless_the_setting_is_off(session):
-    """A wide search prior reaches past the device's safe zone; with ``candidates_in_zone`` every
-    candidate lies inside the zone as the pose belief places it (the skill would refuse the
-    others), without it some do not."""
+def test_candidates_are_drawn_only_inside_the_safe_zone_when_asked(session):
+    """A wide search prior reaches past the device's safe zone; with ``in_zone`` (the tour and
+    practice, under the settings' ``candidates_in_zone``) every candidate lies inside the zone
+    as the pose belief places it (the skill would refuse the others), without it some do not."""
     _register(session)
     stop, zone = session.home.tour_stop(DEVICE), session.home.devices[DEVICE].safe_zone
     session.world.place_robot(stop.parking_pose)
     inside = {}
     for setting in (True, False):
-        session.settings.candidates_in_zone = setting
         handles = dict(session.handles(), rng=np.random.default_rng(2))
         capture = finish(look(handles, LookRequest(DEVICE, "drawer.open", 300, sigma=0.3,
-                                                   fit_basis=True)))
+                                                   fit_basis=True, in_zone=setting)))
         inside[setting] = zone.in_base(session.robot.estimated_pose()).inside(capture.points)
     assert inside[True].all() and len(inside[True]) >= 100
     assert not inside[False].all()

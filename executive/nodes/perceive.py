@@ -60,7 +60,9 @@ class Perceive(GeneratorNode):
                                               sigma_scale=settings.runtime_sigma_scale
                                               if purpose == "runtime" else 1.0,
                                               on_device=on_device,
-                                              device_near=near))
+                                              device_near=near,
+                                              in_zone=settings.candidates_in_zone
+                                              and purpose != "runtime"))
 
     def finish(self, capture: Capture) -> Status:
         state = self.context.state(self.config["device"], self.config["skill"])
