@@ -44,10 +44,9 @@ class Settings:
     other skill of the pair handed over (where an open drawer's front now is), not around the
     located reference; ``centre_on_successes`` (False) centres later captures on where the skill
     succeeded before; ``runtime_sigma_scale`` (1) shrinks the search prior at execution;
-    ``candidates_in_zone`` (False) samples the tour's and practice's candidates only inside the
-    device's safe zone as the pose belief places it (the skill refuses a target outside it: no
-    label, no motion); execution samples as before, since a predicted failure beyond the zone's
-    edge still tells it where the success region ends.
+    ``candidates_in_zone`` (off by default: measured worse, BENCHMARKS.md) samples the tour's
+    and practice's candidates only inside the device's safe zone as the pose belief places it
+    (the skill refuses a target outside it: no label, no motion); execution samples as before.
 
     What the classifier sees: ``classifier_features`` — ``"appearance"`` (the paper: PCA of the
     multi-scale patch features), ``"geometry"`` (where the candidate lies relative to the
@@ -106,7 +105,7 @@ class Settings:
     tour_strategy: str = "explore"
     tour_on_device: bool = True
     tour_near_handoff: bool = True
-    candidates_in_zone: bool = True
+    candidates_in_zone: bool = False
     centre_on_successes: bool = True
     explore_spacing: float = 0.015
     strategy_options: dict = field(default_factory=dict)
