@@ -278,3 +278,32 @@ def test_converged_accepts_a_skill_that_never_failed_after_enough_successes(tmp_
         assert "no failure" in node.feedback_message
     finally:
         handles["store"].close()
+
+
+def test_the_tour_looks_for_the_device_near_the_point_the_complement_handed_over(
+        world, monkeypatch):
+    """A tour capture asks for the device's region around the handed-over point (where an
+    open drawer's front now is); practice and execution do not, nor does the tour with
+    ``tour_near_handoff`` off. Candidates inside the zone only for the tour and practice, and
+    only with ``candidates_in_zone``."""
+    import executive.nodes.perceive as perceive_module
+    asked = []
+    real_look = perceive_module.look
+    monkeypatch.setattr(perceive_module, "look",
+                        lambda handles, request: asked.append(request) or real_look(handles,
+                                                                                   request))
+    registered(world)
+    handed = np.array([0.5, 0.0, 1.1])
+    world["context"].state(DEVICE, ON).handoff = handed
+    settings = world["settings"]
+    runs = [("tour", True, False), ("practice", True, False), ("runtime", True, True),
+            ("tour", False, True)]
+    for purpose, near_handoff, in_zone in runs:
+        settings.tour_near_handoff, settings.candidates_in_zone = near_handoff, in_zone
+        node = Perceive(device=DEVICE, skill=ON, fit_basis=True, purpose=purpose)
+        assert tick(node, world)[0] == Status.SUCCESS
+    tour, practice, runtime, tour_off = asked
+    assert tour.on_device and np.array_equal(tour.device_near, handed)
+    assert practice.device_near is None and runtime.device_near is None
+    assert tour_off.on_device and tour_off.device_near is None
+    assert [r.in_zone for r in asked] == [False, False, False, True]
