@@ -39,8 +39,9 @@ class LookRequest:
     (the point a complement handed over); ``sigma`` replaces the skill's search σ (a number for
     a spherical prior; ``sigma_scale`` scales the skill's σ); ``fit_basis`` fits and stores the
     PCA basis on this capture (the tour); ``on_device`` samples only on and next to the device
-    found in this capture — around ``device_near`` (base frame) when given, else around the
-    located reference; ``in_zone`` draws candidates only inside the device's safe zone.
+    found in this capture around the located reference — or, when that region lies outside the
+    device's safe zone, around ``device_near`` (base frame; the point the other skill handed
+    over); ``in_zone`` draws candidates only inside the device's safe zone.
     """
 
     device: str
@@ -83,8 +84,14 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
     region = None
     if request.on_device:
         from perception.device_region import find_device
-        near = located if request.device_near is None else np.asarray(request.device_near, float)
-        region = find_device(frame, cloud, near, seed=int(handles["rng"].integers(2 ** 31)))
+        seed = int(handles["rng"].integers(2 ** 31))
+        region = find_device(frame, cloud, located, seed=seed)
+        if request.device_near is not None and region.found \
+                and _outside_zone(handles, device, region.centre):
+            # an open drawer's landmark is the cabinet above it: the front is where the other
+            # skill left it
+            region = find_device(frame, cloud, np.asarray(request.device_near, float),
+                                 seed=seed)
     if request.centre is not None:
         centre = np.asarray(request.centre, float)
     elif region is not None and region.found:
@@ -96,7 +103,7 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
     centre = _in_view(cloud, [centre, located, believed], sigma,
                       settings.max_reference_offset, device)
     allowed = region.near if region is not None and region.found else None
-    in_zone = _in_zone(handles, device, cloud) if request.in_zone else None
+    in_zone = _in_zone(handles, device, cloud.points) if request.in_zone else None
     if in_zone is not None:
         allowed = in_zone if allowed is None else allowed & in_zone
         if region is not None and region.found and not allowed.any():
@@ -117,15 +124,20 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
                    located=located, located_score=score, shift=shift)
 
 
-def _in_zone(handles, device: str, cloud) -> np.ndarray | None:
-    """Which cloud points lie inside the device's safe zone, placed by the pose belief (None:
-    the device has no zone, or there is no home)."""
+def _in_zone(handles, device: str, points: np.ndarray) -> np.ndarray | None:
+    """Which of ``points`` (base frame) lie inside the device's safe zone, placed by the pose
+    belief (None: the device has no zone, or there is no home)."""
     home = handles.get("home")
     spec = home.devices.get(device) if home is not None else None
     zone = getattr(spec, "safe_zone", None)
     if zone is None:
         return None
-    return zone.in_base(handles["robot"].estimated_pose()).inside(cloud.points)
+    return zone.in_base(handles["robot"].estimated_pose()).inside(points)
+
+
+def _outside_zone(handles, device: str, point: np.ndarray) -> bool:
+    inside = _in_zone(handles, device, np.asarray(point, float))
+    return inside is not None and not bool(inside)
 
 
 def _in_view(cloud, centres: list[np.ndarray], sigma, limit: float, device: str
