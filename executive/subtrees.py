@@ -223,10 +223,10 @@ def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.0
     complement's failures are recorded when they happen; some complements hardly ever fail near
     the hint (an open drawer closes wherever it is pushed), and waiting for one would never end.
 
-    Both skills sample on the device's region (the settings' ``tour_on_device``), found around
-    the point the other skill handed over when there is one (``tour_near_handoff``: an open
-    drawer's front stands 20 cm in front of its hint), else around the located reference; the
-    paper samples both around the user's hint."""
+    Both skills sample on the device's region (the settings' ``tour_on_device``) found around
+    the located reference — around the point the other skill handed over when that region lies
+    outside the safe zone (``tour_near_handoff``: an open drawer's landmark can be the cabinet
+    top above it); the paper samples both around the user's hint."""
     first, second = env.pair(device)
     def swap() -> Seq:
         return Seq(f"swap to {second}", memory=True, children=[

@@ -86,17 +86,30 @@ def test_candidates_are_drawn_only_inside_the_safe_zone_when_asked(session):
     assert not inside[False].all()
 
 
-def test_the_tour_samples_the_device_found_near_the_handed_over_point(session):
-    """``device_near`` (the point the other skill handed over: where the drawer.open pull left
-    the front) is where the tour looks for the device's region: the candidates lie on the open
-    front, 20 cm in front of the hint, not on the cabinet around it."""
+def test_the_tour_samples_the_device_near_the_handed_over_point_when_the_located_one_is_unsafe(
+        session, monkeypatch):
+    """An open drawer located on the dresser's top (its landmark cut on the cabinet above, as a
+    seed of S6 had it): the region there lies outside the safe zone, so the tour looks for the
+    device around ``device_near`` — where the drawer.open pull left the front — and its
+    candidates lie on the open front; without a handed-over point they stay up there."""
+    import executive.looking as looking
     _register(session)
     stop = session.home.tour_stop(DEVICE)
     session.world.set_device_state(DEVICE, open=0.2)
     session.world.place_robot(stop.parking_pose)
     front = _front_in_base(session, 0.2)
-    handles = dict(session.handles(), rng=np.random.default_rng(1))
-    capture = finish(look(handles, LookRequest(DEVICE, "drawer.close", 60, fit_basis=True,
-                                               on_device=True, device_near=front)))
-    depth = np.abs((capture.points - front)[:, 0])      # the hint lies 3 cm inside the front
-    assert np.all(depth < 0.06), np.round(capture.points[:5], 3)
+    real_locate = looking._locate
+
+    def on_the_top(*args):
+        located, score, shift = real_locate(*args)
+        return looking.map_to_base(np.asarray(stop.hint) + [0, 0, 0.27], stop.parking_pose), \
+            score, shift
+    monkeypatch.setattr(looking, "_locate", on_the_top)
+    depth = {}
+    for near in (front, None):
+        handles = dict(session.handles(), rng=np.random.default_rng(1))
+        capture = finish(look(handles, LookRequest(DEVICE, "drawer.close", 60, fit_basis=True,
+                                                   on_device=True, device_near=near)))
+        depth[near is None] = np.abs((capture.points - front)[:, 0])
+    assert np.all(depth[False] < 0.06)          # the hint lies 3 cm inside the front
+    assert np.median(depth[True]) > 0.1
