@@ -43,8 +43,9 @@ class Settings:
     around the hint — with ``tour_near_handoff`` (False), when the region found around the
     located reference lies outside the device's safe zone (an open drawer's landmark is often the
     cabinet above it), the region found around the point the other skill of the pair handed
-    over (where the drawer's front now is); ``centre_on_successes`` (False) centres later captures on where the skill
-    succeeded before; ``runtime_sigma_scale`` (1) shrinks the search prior at execution;
+    over (where the drawer's front now is); ``centre_on_successes`` (False) centres later
+    captures on where the skill succeeded before; ``runtime_sigma_scale`` (1) shrinks the search
+    prior at execution;
     ``candidates_in_zone`` (off by default: measured worse, BENCHMARKS.md) samples the tour's
     and practice's candidates only inside the device's safe zone as the pose belief places it
     (the skill refuses a target outside it: no label, no motion); execution samples as before.

@@ -46,9 +46,9 @@ class Perceive(GeneratorNode):
         centre = None
         if self.config["reference"] == "handoff" and state.handoff is not None:
             centre = np.asarray(state.handoff, float)
-        on_device = self.config["purpose"] == "tour" and settings.tour_on_device
-        near = state.handoff if on_device and settings.tour_near_handoff else None
         purpose = self.config["purpose"]
+        on_device = purpose == "tour" and settings.tour_on_device
+        near = state.handoff if on_device and settings.tour_near_handoff else None
         count = self.config["count"] or (settings.candidates_runtime if purpose == "runtime"
                                          else settings.candidates_practice)
         chosen = self.context.practice_pose.get(device)
