@@ -5,8 +5,8 @@ close the gripper, pull. It fails when the grasp fails (the gripper closes fully
 or when the gripper does not travel ``min_travel`` while still holding. ``drawer.close`` pushes
 with the closed gripper and fails unless the tool stays in contact over ``min_travel``, the push
 ends with the drawer stopping the tool, and — seen in depth once the tool has backed off —
-nothing around where the push ended still stands proud of it (a palm pushing the front's top edge can be
-stopped by the cabinet frame with the drawer still a finger's length open).
+nothing around where the push ended still stands proud of it (a palm pushing the front's top
+edge can be stopped by the cabinet frame with the drawer still a finger's length open).
 Both hand on the tool tip where the motion ended as ``next_point``.
 """
 from __future__ import annotations
