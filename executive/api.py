@@ -125,16 +125,20 @@ def tour(session, device: str | None = None, *, max_attempts: int = 100,
 
 def _tour_one(session, env: BuildEnv, name: str, max_attempts: int,
               tracer: Tracer) -> DeviceProgress:
+    context = Context(origin="tour")
     result = _run(session, tour_tree(env, name, max_attempts=max_attempts,
                                      sigma=session.settings.tour_sigma,
                                      strategy=session.settings.tour_strategy),
-                  Context(origin="tour"), tracer)
+                  context, tracer)
     _check(result, f"tour of '{name}'")
     if not result.ok:
         counts = progress(session, name).labels
+        refused, reason = context.refusals.get(name, (0, ""))
+        why = (f"; {refused} target(s) refused before any motion (the last: "
+               f"{reason.removeprefix('refused: ')})") if refused else ""
         raise RobotError(f"tour of '{name}' did not get a success and a failure of its first "
                          f"skill and a success of its complement in {max_attempts} attempts: " +
-                         ", ".join(f"{s} {p}+/{n}-" for s, (n, p) in counts.items()))
+                         ", ".join(f"{s} {p}+/{n}-" for s, (n, p) in counts.items()) + why)
     return progress(session, name)
 
 

@@ -31,6 +31,8 @@ class Capture:
     located: np.ndarray | None = None    # (3,) the device's reference point in this capture
     located_score: float | None = None   # correlation of the landmark match (None: not found)
     shift: np.ndarray | None = None      # (3,) located − where the pose belief put it
+    zone_offset: np.ndarray | None = None    # (3,) map frame: how far the device's safe zone
+                                             # moves for this capture (None: it does not)
 
     @property
     def points(self) -> np.ndarray:
@@ -97,6 +99,10 @@ class Context:
     practice_skill: dict[str, str] = field(default_factory=dict)  # device -> skill to practise
     last_success: dict[str, str] = field(default_factory=dict)   # device -> last skill that worked
     log: list[dict] = field(default_factory=list)    # one entry per recorded example
+    refusals: dict[str, tuple[int, str]] = field(default_factory=dict)  # device -> (targets
+                                                     # refused before any motion, the last reason)
+    refused_in_a_row: dict[str, int] = field(default_factory=dict)  # device -> refusals since
+                                                     # its last label (or the last re-parking)
 
     def state(self, device: str, skill: str) -> SkillState:
         """The (device, skill) state, created empty on first use."""

@@ -17,6 +17,7 @@ from perception.errors import PerceptionError
 __all__ = ["LookRequest", "look", "map_to_base", "stored_basis", "LANDMARK"]
 
 LANDMARK = "landmark"           # the store's array group of a skill's landmark
+SIGHTINGS = "sightings"         # ... of where its captures saw the located reference (map frame)
 
 
 def map_to_base(point_map: np.ndarray, pose) -> np.ndarray:
@@ -81,13 +82,14 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
                               f"cloud is {nearest:.2f} m from its reference")
     located, score, shift = _locate(store, settings, device, skill, frame, cloud, believed,
                                     handles["rng"])
+    zone_offset = _zone_offset(handles, device, skill, located, score)
     region = None
     if request.on_device:
         from perception.device_region import find_device
         seed = int(handles["rng"].integers(2 ** 31))
         region = find_device(frame, cloud, located, seed=seed)
         if request.device_near is not None and region.found \
-                and _outside_zone(handles, device, region.centre):
+                and _outside_zone(handles, device, region.centre, zone_offset):
             # an open drawer's landmark is the cabinet above it: the front is where the other
             # skill left it
             region = find_device(frame, cloud, np.asarray(request.device_near, float),
@@ -103,7 +105,7 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
     centre = _in_view(cloud, [centre, located, believed], sigma,
                       settings.max_reference_offset, device)
     allowed = region.near if region is not None and region.found else None
-    in_zone = _in_zone(handles, device, cloud.points) if request.in_zone else None
+    in_zone = _in_zone(handles, device, cloud.points, zone_offset) if request.in_zone else None
     if in_zone is not None:
         allowed = in_zone if allowed is None else allowed & in_zone
         if region is not None and region.found and not allowed.any():
@@ -121,23 +123,57 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
     space = handles["models"].space
     features = space.transform(raw, geometry, basis)
     return Capture(frame, cloud, centre, np.asarray(indices), raw, features, request.pose_id,
-                   located=located, located_score=score, shift=shift)
+                   located=located, located_score=score, shift=shift, zone_offset=zone_offset)
 
 
-def _in_zone(handles, device: str, points: np.ndarray) -> np.ndarray | None:
-    """Which of ``points`` (base frame) lie inside the device's safe zone, placed by the pose
-    belief (None: the device has no zone, or there is no home)."""
+def device_zone(handles, device: str, zone_offset: np.ndarray | None = None):
+    """The device's safe zone (map frame) from the home, moved by ``zone_offset`` (None: the
+    device has no zone, or there is no home)."""
     home = handles.get("home")
     spec = home.devices.get(device) if home is not None else None
     zone = getattr(spec, "safe_zone", None)
+    if zone is None or zone_offset is None:
+        return zone
+    return zone.moved(zone_offset)
+
+
+def _in_zone(handles, device: str, points: np.ndarray,
+             zone_offset: np.ndarray | None) -> np.ndarray | None:
+    """Which of ``points`` (base frame) lie inside the device's safe zone, placed by the pose
+    belief (None: the device has no zone, or there is no home)."""
+    zone = device_zone(handles, device, zone_offset)
     if zone is None:
         return None
     return zone.in_base(handles["robot"].estimated_pose()).inside(points)
 
 
-def _outside_zone(handles, device: str, point: np.ndarray) -> bool:
-    inside = _in_zone(handles, device, np.asarray(point, float))
+def _outside_zone(handles, device: str, point: np.ndarray,
+                  zone_offset: np.ndarray | None) -> bool:
+    inside = _in_zone(handles, device, np.asarray(point, float), zone_offset)
     return inside is not None and not bool(inside)
+
+
+def _zone_offset(handles, device: str, skill: str, located: np.ndarray,
+                 score: float | None) -> np.ndarray | None:
+    """With ``zone_follows_device``: how far (map frame) this capture's located reference,
+    placed in the map by the pose belief, lies from where every capture of the skill placed it
+    on average — the base's localization error at the device, which the safe zone should
+    follow. The sighting is added to the store's running sum. None when the setting is off or
+    the landmark was not found; zero when the offset exceeds ``max_reference_offset`` (a match
+    that far off is not trusted to move the zone)."""
+    settings, store = handles["settings"], handles["store"]
+    if not settings.zone_follows_device or score is None:
+        return None
+    pose = handles["robot"].estimated_pose()
+    seen = (pose.matrix() @ np.append(np.asarray(located, float), 1.0))[:3]
+    before = store.skill_arrays(device, skill, SIGHTINGS)
+    total = np.asarray(before.get("sum", np.zeros(3)), float) + seen
+    count = int(np.asarray(before.get("count", 0))) + 1
+    store.set_skill_arrays(device, skill, SIGHTINGS, {"sum": total, "count": np.asarray(count)})
+    offset = seen - total / count
+    if float(np.linalg.norm(offset)) > settings.max_reference_offset:
+        return np.zeros(3)
+    return offset
 
 
 def _in_view(cloud, centres: list[np.ndarray], sigma, limit: float, device: str

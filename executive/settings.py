@@ -45,7 +45,10 @@ class Settings:
     cabinet above it), the region found around the point the other skill of the pair handed
     over (where the drawer's front now is); ``centre_on_successes`` (False) centres later
     captures on where the skill succeeded before; ``runtime_sigma_scale`` (1) shrinks the search
-    prior at execution;
+    prior at execution; ``zone_follows_device`` (False) moves the device's safe zone with the
+    base's localization error as the device shows it: where this capture's located reference
+    lies (through the pose belief, in the map) minus where all captures of the skill put it on
+    average (the errors of many drives average out), ignored beyond ``max_reference_offset``;
     ``candidates_in_zone`` (off by default: measured worse, BENCHMARKS.md) samples the tour's
     and practice's candidates only inside the device's safe zone as the pose belief places it
     (the skill refuses a target outside it: no label, no motion); execution samples as before.
@@ -107,6 +110,7 @@ class Settings:
     tour_strategy: str = "explore"
     tour_on_device: bool = True
     tour_near_handoff: bool = True
+    zone_follows_device: bool = True
     candidates_in_zone: bool = False
     centre_on_successes: bool = True
     explore_spacing: float = 0.015

@@ -17,7 +17,8 @@ from py_trees.decorators import FailureIsSuccess, Inverter, Repeat, Retry
 from executive.nodes import (Act, AllPosesConverged, AlreadyDone, Applicable, ChoosePracticePose,
                              Converged, Labelled, MarkPoseConverged, NavToDevice, NavToPose, Perceive,
                              Practising, Record, RegisterDevice, SelectPoint, Verify)
-from executive.nodes.conditions import ResolveBelief, WrongStateSuspected
+from executive.nodes.conditions import (FailingInARow, RefusedInARow, ResolveBelief,
+                                        WithinLabels, WrongStateSuspected)
 from executive.nodes.runlog import LogRun
 from executive.nodes.select import LEARNING_STRATEGIES, STRATEGIES
 from homeskills.errors import ConfigError
@@ -90,12 +91,14 @@ def check_belief(env: BuildEnv, device: str, skill: str,
     complement at its best point: if it succeeds, the device was in the other state — the
     streak's failures are marked wrong_state (kept, never trained on), the belief is the
     complement's success and ``skill`` gets a fresh capture: SUCCESS. Otherwise FAILURE, with
-    the check's own failures marked wrong_state."""
+    the check's own failures marked wrong_state; a capture that does not show the device where
+    the complement would find it (a drawer believed open: no shut front where the open's prior
+    looks) is such a FAILURE too, not a fault."""
     comp = env.complement(device, skill)
     return Seq(f"check the belief about {device}", memory=True, children=[
         WrongStateSuspected(device=device, skill=skill, streak=streak[0], most=streak[1],
                             before_success=before_success),
-        Perceive(device=device, skill=comp, purpose="runtime"),
+        Perceive(device=device, skill=comp, purpose="runtime", if_unseen="failure"),
         FailureIsSuccess(f"{comp} tried", Retry(
             f"try {comp} (≤{BELIEF_CHECK_TRIES})", attempt(device, comp, "mode", origin),
             num_failures=BELIEF_CHECK_TRIES)),
@@ -204,10 +207,14 @@ def training(env: BuildEnv, device: str, max_visits: int = 100, labels: int = 6,
 
 TOUR_BELIEF_STREAK = 5
 """Failures in a row of the tour's complement after which the first skill is tried once."""
+TOUR_REPARK_STREAK = 20
+"""Failures in a row of the tour's complement — or targets refused in a row — after which the
+robot drives to the parking pose again: the base stops somewhere else each time, and one bad
+stop must not spoil the tour."""
 
 
 def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.04,
-         strategy: str = "explore", swap_tries: int = 100) -> Seq:
+         strategy: str = "explore", swap_tries: int = 100, max_labels: int = 300) -> Seq:
     """Initialization: store the device, drive to its parking pose, capture, fit the PCA basis
     there, sample around the pointer hint (σ = ``sigma``) and run the pair at candidates picked
     by ``strategy`` ('explore': away from the points tried; the paper: 'random') until the
@@ -222,6 +229,11 @@ def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.0
     attempt goes on with the complement while the first skill's success is the last one. The
     complement's failures are recorded when they happen; some complements hardly ever fail near
     the hint (an open drawer closes wherever it is pushed), and waiting for one would never end.
+    After every :data:`TOUR_REPARK_STREAK` failures of the complement in a row, or as many
+    targets refused in a row (the safe zone, placed by the pose belief, may miss the device from
+    one stop), the robot drives to the parking pose again (a stop from which the arm cannot get
+    around the open drawer is not the device's fault either), and a device with ``max_labels`` labels stops the tour with a
+    fault that says so: every label is an arm motion.
 
     Both skills sample on the device's region (the settings' ``tour_on_device``) found around
     the located reference — around the point the other skill handed over when that region lies
@@ -246,12 +258,28 @@ def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.0
                     # a failed try may have moved the device (a push stopped half-way):
                     # the next one starts from a fresh capture, not a stale one
                     Seq("look again", memory=True, children=[
+                        WithinLabels(device=device, most=max_labels),
+                        FailureIsSuccess("park again after a streak", Seq(
+                            "streak of failures: park again", memory=True, children=[
+                                Selector("failing or refused in a row?", memory=True,
+                                         children=[
+                                    FailingInARow(device=device, skill=second,
+                                                  every=TOUR_REPARK_STREAK),
+                                    RefusedInARow(device=device, every=TOUR_REPARK_STREAK)]),
+                                NavToDevice(device=device)])),
                         Perceive(device=device, skill=second, reference="device",
                                  sigma=sigma, purpose="tour"),
                         Failure(name="tried from a fresh capture next")])]),
                   num_failures=min(swap_tries, max_attempts))])
 
     one = Seq(f"tour attempt {first}", memory=True, children=[
+        WithinLabels(device=device, most=max_labels),
+        FailureIsSuccess("park again after refusals", Seq(
+            "refused in a row: park again", memory=True, children=[
+                RefusedInARow(device=device, every=TOUR_REPARK_STREAK),
+                NavToDevice(device=device),
+                Perceive(device=device, skill=first, sigma=sigma, purpose="tour",
+                         if_unseen="failure")])),
         Selector(f"{first}, unless it succeeded last", memory=True, children=[
             Seq(f"{first} and swap on success", memory=True, children=[
                 Applicable(device=device, skill=first),
@@ -357,7 +385,9 @@ TOUR = Subtree(
      Param("strategy", str, "explore", "how the tour picks its tries (the paper: random; any "
            "registered query strategy)", choices=LEARNING_STRATEGIES),
      Param("swap_tries", int, 100, "complement executions in a row before the attempt ends "
-           "(the next one goes on with the complement)", low=1, high=1000)),
+           "(the next one goes on with the complement)", low=1, high=1000),
+     Param("max_labels", int, 300, "labels of the device that stop the tour with a fault",
+           low=1, high=100000)),
     lambda env, **c: tour(env, **c))
 
 SUBTREES: dict[str, Subtree] = {s.kind: s for s in (

@@ -87,6 +87,12 @@ class SafeZone:
         short = np.maximum(reach - along, 0.0)
         return float(short) if np.ndim(short) == 0 else short
 
+    def moved(self, offset: np.ndarray) -> "SafeZone":
+        """The same box translated by ``offset`` (metres, in the zone's frame)."""
+        center = np.asarray(self.center, float) + np.asarray(offset, float).reshape(3)
+        return SafeZone(tuple(float(v) for v in center), tuple(self.half_extents), self.yaw,
+                        self.outward)
+
     def in_base(self, robot_pose: Pose2D) -> "SafeZone":
         """The same zone expressed in the base frame of a robot (believed) at ``robot_pose``."""
         T = np.linalg.inv(robot_pose.matrix())

@@ -77,6 +77,17 @@ def executions(home):
     return [(e, ready) for e, (_, ready, _) in zip(examples, home.device["log"])]
 
 
+def toured_and_jammed(home):
+    """Tour the device, then jam it: (store, the skill the belief says runs next, its
+    complement)."""
+    run(home, tour(home.env, DEVICE), Context(origin="tour"))
+    store = home.handles["store"]
+    believed = store.last_success(DEVICE, (ON, OFF))
+    skill = OFF if believed == ON else ON
+    home.device["jammed"] = True
+    return store, skill, ON if skill == OFF else OFF
+
+
 def test_a_flip_behind_the_robots_back_is_noticed_and_kept_out_of_the_svm(home):
     """Flip the device between practice visits: within BELIEF_STREAK[1] failures the complement is
     tried, succeeds, and every failure the flip caused is marked wrong_state — none of them is
@@ -141,12 +152,7 @@ def test_a_skill_failing_from_the_right_state_keeps_its_negatives(home):
     """A jammed device fails every try although the belief is right: the check runs the
     complement, it fails too — the skill's failures stay negatives, the check's failures are
     marked, the operation fails and its record says why."""
-    run(home, tour(home.env, DEVICE), Context(origin="tour"))
-    store = home.handles["store"]
-    believed = store.last_success(DEVICE, (ON, OFF))
-    skill = OFF if believed == ON else ON
-    complement = ON if skill == OFF else OFF
-    home.device["jammed"] = True
+    store, skill, complement = toured_and_jammed(home)
     before, before_c = store.label_balance(DEVICE, skill), store.label_balance(DEVICE, complement)
     result, _ = run(home, operate(home.env, DEVICE, skill, tries=3),
                     Context(origin="runtime", tag="j"))
@@ -168,3 +174,36 @@ def test_a_skill_that_rarely_succeeds_needs_a_longer_streak():
     assert suspicious_streak(0.3, 3, 6) == 4            # 0.7**4 = 0.24
     assert suspicious_streak(0.2, 3, 6) == 6            # 0.8**7 = 0.21, capped at 6
     assert suspicious_streak(0.05, 1, 1) == 1
+
+
+def test_a_check_that_cannot_see_the_device_keeps_the_belief(home, monkeypatch):
+    """The check's capture for the complement does not show the device where the complement
+    would find it (a drawer believed open: no shut front there): the check fails like a failed
+    complement — the operation is an ordinary failure, no fault, and nothing is marked — while
+    the same capture anywhere else is still a fault that stops the run."""
+    import executive.nodes.perceive as perceive
+    from perception.errors import PerceptionError
+
+    store, skill, complement = toured_and_jammed(home)
+    real_look, unseen = perceive.look, {complement}
+
+    def look(handles, request):
+        if request.skill in unseen:
+            raise PerceptionError(f"device '{DEVICE}' is out of view")
+        return (yield from real_look(handles, request))
+
+    monkeypatch.setattr(perceive, "look", look)
+    before = store.label_balance(DEVICE, skill)
+    result, tracer = run(home, operate(home.env, DEVICE, skill, tries=3),
+                         Context(origin="runtime", tag="u"))
+    assert result.status.name == "FAILURE" and not result.fault
+    assert store.label_balance(DEVICE, skill)["negative"] == before["negative"] + 3
+    assert store.label_balance(DEVICE, skill)["wrong_state"] == before["wrong_state"]
+    assert any("not seen" in e["message"] and e["status"] == "FAILURE" for e in tracer.events)
+    (record,) = store.runs(tag="u")
+    assert record.outcome == "failure"
+
+    unseen.add(skill)
+    result, _ = run(home, operate(home.env, DEVICE, skill, tries=3),
+                    Context(origin="runtime", tag="v"))
+    assert result.fault and "out of view" in result.fault

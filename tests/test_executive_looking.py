@@ -113,3 +113,37 @@ def test_the_tour_samples_the_device_near_the_handed_over_point_when_the_located
         depth[near is None] = np.abs((capture.points - front)[:, 0])
     assert np.all(depth[False] < 0.06)          # the hint lies 3 cm inside the front
     assert np.median(depth[True]) > 0.1
+
+
+def test_the_safe_zone_follows_the_device_by_the_average_of_every_sighting(session):
+    """With ``zone_follows_device`` each capture says how far the located device lies from
+    where all captures of the skill placed it on average: after sightings from the true pose
+    and from 3 cm either side of it (the robot always believes it is at the true pose), a
+    capture from 3 cm to one side moves the zone by three quarters of that (the average
+    includes it) — towards where the device really is; without the setting nothing moves."""
+    import dataclasses
+    _register(session)
+    world, stop = session.world, session.home.tour_stop(DEVICE)
+    world.set_device_state(DEVICE, open=0.0)
+    pose = stop.parking_pose
+    side = np.array([-np.sin(pose.theta), np.cos(pose.theta)])
+
+    def look_from(sideways: float, follow: bool = True):
+        world.place_robot(Pose2D(pose.x + side[0] * sideways, pose.y + side[1] * sideways,
+                                 pose.theta))
+        session.robot._reset_belief(pose)
+        handles = dict(session.handles(), rng=np.random.default_rng(1))
+        handles["settings"] = dataclasses.replace(handles["settings"],
+                                                  zone_follows_device=follow)
+        return finish(look(handles, LookRequest(DEVICE, "drawer.open", 40,
+                                                fit_basis=not follow)))
+
+    assert look_from(0.0, follow=False).zone_offset is None
+    offsets = [look_from(s).zone_offset for s in (0.0, 0.03, -0.03, 0.03)]
+    assert np.linalg.norm(offsets[0]) < 1e-9          # the first sighting is the average
+    # the robot stands 3 cm to the side of where it believes: the device seems 3 cm the other way
+    expected = -0.75 * 0.03 * np.append(side, 0.0)
+    assert np.linalg.norm(offsets[-1] - expected) < 0.006, (offsets[-1], expected)
+    zone = session.home.devices[DEVICE].safe_zone
+    moved = zone.moved(offsets[-1])
+    assert np.allclose(np.asarray(moved.center) - zone.center, offsets[-1])

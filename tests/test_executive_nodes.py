@@ -307,3 +307,22 @@ def test_the_tour_looks_for_the_device_near_the_point_the_complement_handed_over
     assert practice.device_near is None and runtime.device_near is None
     assert tour_off.on_device and tour_off.device_near is None
     assert [r.in_zone for r in asked] == [False, False, False, True]
+
+
+def test_act_keeps_the_tool_in_the_safe_zone_moved_as_the_capture_says(world):
+    """The zone Act hands the skill is the home's, moved by the capture's ``zone_offset`` (the
+    base's localization error the device showed): a target outside the home's zone but inside
+    the moved one is acted on, and the same target is refused without the offset."""
+    from skills.zone import SafeZone
+    state = perceived(world)
+    state.point, state.selected = state.capture.points[0], 0
+    world["home"].devices[DEVICE].safe_zone = SafeZone(
+        tuple(state.point + np.array([0.0, 0.1, 0.0])), (0.05, 0.05, 0.05))
+    outcomes = {}
+    for offset in (None, np.array([0.0, -0.1, 0.0])):
+        state.capture.zone_offset = offset
+        status, _ = tick(Act(device=DEVICE, skill=ON), world)
+        assert status == Status.SUCCESS
+        outcomes[offset is None] = state.outcome
+    assert outcomes[True].refused and "outside the device's safe zone" in outcomes[True].reason
+    assert not outcomes[False].refused

@@ -92,3 +92,37 @@ def test_a_resumed_training_continues_after_the_last_visited_pose(handles):
     assert [choose() for _ in range(3)] == [3, 0, 1]
     assert store.last_visit(DEVICE).pose_index == 1
     assert store.visit_counts(DEVICE) == {(ON, 1): 2, (ON, 3): 1, (ON, 0): 1}
+
+
+def test_a_tour_whose_every_target_is_refused_says_so(handles):
+    """A safe zone nowhere near the device (a wrong home file): every target is refused before
+    any motion, no label is stored, and the tour's error says how many were refused and why."""
+    from skills.errors import RobotError
+    from skills.zone import SafeZone
+    handles["home"].devices[DEVICE].safe_zone = SafeZone((5.0, 5.0, 1.0), (0.05, 0.05, 0.05))
+    with pytest.raises(RobotError) as error:
+        api.tour(_session(handles), DEVICE, max_attempts=3)
+    message = str(error.value)
+    assert "in 3 attempts" in message and "refused before any motion" in message
+    assert "outside the device's safe zone" in message
+    assert sum(handles["store"].counts(DEVICE, ON)) == 0
+
+
+def test_a_tour_that_keeps_refusing_drives_to_the_parking_pose_again(handles):
+    """Every TOUR_REPARK_STREAK targets refused in a row, the tour drives to the parking pose
+    again and looks anew (the zone, placed by the pose belief, may miss the device from one
+    stop only); nothing moves the arm meanwhile."""
+    from executive.subtrees import TOUR_REPARK_STREAK
+    from executive.tracing import Tracer
+    from skills.zone import SafeZone
+    handles["home"].devices[DEVICE].safe_zone = SafeZone((5.0, 5.0, 1.0), (0.05, 0.05, 0.05))
+    env = BuildEnv(handles["home"], handles["registry"])
+    tracer = Tracer()
+    attempts = 2 * TOUR_REPARK_STREAK + 5
+    result = run_tree(tour(env, DEVICE, max_attempts=attempts), context=Context(origin="tour"),
+                      tracer=tracer, **handles)
+    assert result.status.name == "FAILURE" and not result.fault
+    finished = [e["node"].rsplit("/", 1)[-1] for e in tracer.events if e["status"] == "SUCCESS"]
+    assert sum(n.startswith("nav_to_device") for n in finished) == 3
+    assert sum(n.startswith("refused_in_a_row") for n in finished) == 2
+    assert sum(handles["store"].counts(DEVICE, ON)) == 0

@@ -45,7 +45,8 @@ def test_tour_runs_the_pair_until_it_has_the_labels_to_start_learning(session):
     assert result.ok
     order = leaf_order(tracer)
     assert order[:3] == ["register_device", "nav_to_device", "perceive"]
-    assert order[3:8] == ["applicable", "select_point", "act", "record", "verify"]
+    assert order[3:10] == ["within_labels", "refused_in_a_row", "applicable", "select_point",
+                           "act", "record", "verify"]
     neg, pos = session["store"].counts(DEVICE, ON)
     assert neg >= 1 and pos >= 1
     assert session["store"].counts(DEVICE, OFF)[1] >= 1
@@ -59,6 +60,40 @@ def test_tour_fails_clearly_when_a_success_never_comes(session):
     result, _, _ = run(session, tour(env, DEVICE, max_attempts=4), origin="tour")
     assert result.status == Status.FAILURE and not result.fault
     assert session["store"].counts(DEVICE, ON) == (4, 0)
+
+
+def test_a_tour_whose_complement_keeps_failing_parks_again_and_stops_at_its_label_cap(
+        session):
+    """The complement fails everywhere: after every TOUR_REPARK_STREAK failures in a row the
+    robot drives to the parking pose again, and at ``max_labels`` labels the tour stops with a
+    fault that names them — bounded, however many attempts and tries it was allowed."""
+    from executive.subtrees import TOUR_REPARK_STREAK
+    from skills.api import Outcome
+    on, off = scripted_pair(lambda p: p[2] > 1.0)
+
+    class NeverOff(off):
+        def run(self, robot, point):
+            yield
+            return Outcome(False, None, "scripted: never")
+
+    session["registry"] = SkillRegistry.from_classes((on, NeverOff))
+    env = BuildEnv(session["home"], session["registry"])
+    cap = 3 * TOUR_REPARK_STREAK + 10
+    result, _, tracer = run(session, tour(env, DEVICE, max_labels=cap), origin="tour")
+    store = session["store"]
+    tried = {s: sum(store.label_balance(DEVICE, s).values()) for s in (ON, OFF)}
+    total = sum(tried.values())
+    # checked between tries: a belief check's one try may come after the cap was reached
+    assert cap <= total <= cap + 2
+    assert result.fault and f"gave up after {total} labels" in result.fault
+    assert store.label_balance(DEVICE, OFF)["positive"] == 0
+    drives = [e for e in tracer.events if e["status"] == "SUCCESS"
+              and e["node"].rsplit("/", 1)[-1].startswith("nav_to_device")]
+    streaks = [e["message"] for e in tracer.events if e["status"] == "SUCCESS"
+               and e["node"].rsplit("/", 1)[-1].startswith("failing_in_a_row")]
+    assert streaks == [f"{k * TOUR_REPARK_STREAK} failures of '{OFF}' in a row"
+                       for k in range(1, len(streaks) + 1)] and len(streaks) >= 2
+    assert len(drives) == 1 + len(streaks)
 
 
 def _shutting_pair(off_fails: int = 1):

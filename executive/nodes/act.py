@@ -5,6 +5,7 @@ from typing import Any, Generator
 
 import numpy as np
 
+from executive.looking import device_zone
 from executive.nodes.base import GeneratorNode, ExecutiveNode, Status
 from homeskills.errors import HomeskillsError
 from skills.api import Outcome
@@ -16,7 +17,8 @@ __all__ = ["Act", "Verify"]
 class Act(GeneratorNode):
     """Run a skill at the selected point, one control tick per tree tick.
 
-    Calls ``skill.execute(robot, point, safe_zone=<the device's safe zone>)`` and stays RUNNING
+    Calls ``skill.execute(robot, point, safe_zone=<the device's safe zone>)`` — moved as the
+    capture says, with the settings' ``zone_follows_device`` — and stays RUNNING
     until the skill returns its Outcome (then SUCCESS: the outcome is in the context, Verify
     judges it). Terminating the node closes the skill, which stops the arm. A skill plugin that
     raises something other than a HomeskillsError — when created or mid-motion — or returns
@@ -51,9 +53,9 @@ class Act(GeneratorNode):
         except Exception as exc:        # the plugin's constructor is broken
             self._broken = self._plugin_broke("raised", exc, "when created")
             return None
-        home = self.handles["home"]
-        spec = home.devices.get(device) if home is not None else None
-        zone = getattr(spec, "safe_zone", None)
+        capture = state.capture
+        zone = device_zone(self.handles, device,
+                           None if capture is None else capture.zone_offset)
         return self._skill.execute(self.robot, state.point, safe_zone=zone)
 
     def step(self) -> Status:

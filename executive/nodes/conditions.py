@@ -10,7 +10,8 @@ from executive.nodes.base import ExecutiveNode, Status
 from skills.params import REQUIRED, Param
 
 __all__ = ["Converged", "Labelled", "Applicable", "AllPosesConverged", "WrongStateSuspected",
-           "ResolveBelief", "last_success", "suspicious_streak"]
+           "ResolveBelief", "FailingInARow", "RefusedInARow", "WithinLabels", "last_success",
+           "suspicious_streak"]
 
 
 def last_success(store, context, device: str) -> str | None:
@@ -77,6 +78,78 @@ class Labelled(ExecutiveNode):
         if pos >= self.config["positives"] and neg >= self.config["negatives"]:
             return self.succeed(text)
         return self.fail(text)
+
+
+class FailingInARow(ExecutiveNode):
+    """SUCCESS when the skill's newest examples on the device end in a run of failures (of any
+    status: a failure a belief check marked wrong_state was an arm motion that failed too)
+    whose length is a non-zero multiple of ``every``: time to change something, e.g. drive to
+    the parking pose again (the base stops somewhere else each time it drives)."""
+
+    kind = "failing_in_a_row"
+    summary = "SUCCESS at every ``every``-th failure in a row of the skill on the device."
+    parameters = (
+        Param("device", str, REQUIRED, "device name"),
+        Param("skill", str, REQUIRED, "skill whose failures are counted"),
+        Param("every", int, 20, "failures in a row between two SUCCESSes", low=1),
+    )
+
+    def step(self) -> Status:
+        device, skill = self.config["device"], self.config["skill"]
+        labels = [e.label for e in self.store.examples(device, skill)]
+        streak = next((i for i, label in enumerate(reversed(labels)) if label), len(labels))
+        if streak and streak % self.config["every"] == 0:
+            return self.succeed(f"{streak} failures of '{skill}' in a row")
+        return self.fail(f"{streak} failure(s) of '{skill}' in a row")
+
+
+class RefusedInARow(ExecutiveNode):
+    """SUCCESS when at least ``every`` targets on the device were refused before any motion
+    (outside its safe zone, out of reach) since its last label, and starts counting again: the
+    zone as the pose belief places it may miss the device from this stop, and another stop may
+    not."""
+
+    kind = "refused_in_a_row"
+    summary = "SUCCESS after ``every`` refused targets in a row on the device (then counts anew)."
+    parameters = (
+        Param("device", str, REQUIRED, "device name"),
+        Param("every", int, 20, "refusals in a row that make it succeed", low=1),
+    )
+
+    def step(self) -> Status:
+        device = self.config["device"]
+        refused = self.context.refused_in_a_row.get(device, 0)
+        if refused >= self.config["every"]:
+            self.context.refused_in_a_row[device] = 0
+            return self.succeed(f"{refused} targets on '{device}' refused in a row")
+        return self.fail(f"{refused} target(s) on '{device}' refused in a row")
+
+
+class WithinLabels(ExecutiveNode):
+    """SUCCESS while the device's stored labels (all its skills, wrong_state ones included) are
+    fewer than ``most``; a
+    fault that stops the run once they are not (every label is an arm motion: a tour that
+    cannot finish must stop in bounded time and say why). Checked between tries, so a try
+    that comes without a check in between (a belief check's) may pass ``most`` by one."""
+
+    kind = "within_labels"
+    summary = "SUCCESS while the device has fewer than ``most`` labels; a fault once it has."
+    parameters = (
+        Param("device", str, REQUIRED, "device name"),
+        Param("most", int, 300, "labels of the device (all its skills) that stop the run",
+              low=1),
+    )
+
+    def step(self) -> Status:
+        device = self.config["device"]
+        balance = {s: self.store.label_balance(device, s)
+                   for s in self.store.device(device).skills}
+        total = sum(sum(b.values()) for b in balance.values())
+        if total < self.config["most"]:
+            return self.succeed(f"{total} labels of '{device}' (at most {self.config['most']})")
+        return self.fault(f"gave up after {total} labels (" + ", ".join(
+            f"{s} {b['positive']}+/{b['negative']}-/{b['wrong_state']} wrong state"
+            for s, b in balance.items()) + ")")
 
 
 class Applicable(ExecutiveNode):

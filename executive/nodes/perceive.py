@@ -8,6 +8,7 @@ import numpy as np
 from executive.context import Capture
 from executive.looking import LookRequest, look, map_to_base, stored_basis
 from executive.nodes.base import GeneratorNode, Status
+from perception.errors import PerceptionError
 from skills.params import REQUIRED, Param
 
 __all__ = ["Perceive", "map_to_base", "stored_basis"]
@@ -20,6 +21,8 @@ class Perceive(GeneratorNode):
     ``next_point`` the complement handed over. Candidates come from the skill's search prior
     (or a spherical σ), features are projected with the skill's PCA basis; with ``fit_basis``
     the basis is fitted on this capture (the home tour) and stored for both skills of the pair.
+    A capture that cannot show the device (out of view, too few points near it) is a fault,
+    or with ``if_unseen: failure`` this node's ordinary FAILURE.
     """
 
     kind = "perceive"
@@ -37,6 +40,10 @@ class Perceive(GeneratorNode):
         Param("fit_basis", bool, False, "fit the PCA basis on this capture and store it (tour)"),
         Param("purpose", str, "runtime", "which candidate count of the settings applies",
               choices=("practice", "runtime", "tour")),
+        Param("if_unseen", str, "fault", "a capture that does not show the device where the "
+              "skill expects it: a fault that stops the run, or an ordinary failure of this "
+              "node (a belief check: the device is not where the other skill would find it)",
+              choices=("fault", "failure")),
     )
 
     def start(self) -> Generator:
@@ -63,6 +70,15 @@ class Perceive(GeneratorNode):
                                               device_near=near,
                                               in_zone=settings.candidates_in_zone
                                               and purpose != "runtime"))
+
+    def step(self) -> Status:
+        try:
+            return super().step()
+        except PerceptionError as exc:
+            if self.config["if_unseen"] != "failure":
+                raise
+            self._gen = None
+            return self.fail(f"not seen: {exc}")
 
     def finish(self, capture: Capture) -> Status:
         state = self.context.state(self.config["device"], self.config["skill"])

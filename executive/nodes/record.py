@@ -37,6 +37,10 @@ class Record(ExecutiveNode):
             # nothing was tried: no label (a safe zone placed from a poor pose belief must not
             # teach the learner that the device fails where it was never touched)
             state.tried.add(chosen)
+            count, _ = self.context.refusals.get(device, (0, ""))
+            self.context.refusals[device] = (count + 1, outcome.reason)
+            self.context.refused_in_a_row[device] = \
+                self.context.refused_in_a_row.get(device, 0) + 1
             return self.succeed(f"candidate {chosen} was refused before any motion: not a "
                                 f"label ({outcome.reason})")
         example = Example(
@@ -47,6 +51,7 @@ class Record(ExecutiveNode):
             stamp=time.time(), tag=self.context.tag,
             reference=None if capture.located is None else np.asarray(capture.located, float))
         self.store.append(device, skill, example)
+        self.context.refused_in_a_row[device] = 0
         state.tried.add(chosen)
         state.labels += 1
         self.context.log.append({"device": device, "skill": skill, "label": example.label,
