@@ -48,7 +48,9 @@ class Settings:
     prior at execution; ``zone_follows_device`` (False) moves the device's safe zone with the
     base's localization error as the device shows it: where this capture's located reference
     lies (through the pose belief, in the map) minus where all captures of the skill put it on
-    average (the errors of many drives average out), ignored beyond ``max_reference_offset``;
+    average (the errors of many drives average out), ignored beyond ``max_reference_offset`` —
+    off by default: it wins with a base that localizes badly, and costs the drawers' labels with
+    a good one (an open drawer's reference moves with the opening; BENCHMARKS.md, N13 / E13);
     ``candidates_in_zone`` (off by default: measured worse, BENCHMARKS.md) samples the tour's
     and practice's candidates only inside the device's safe zone as the pose belief places it
     (the skill refuses a target outside it: no label, no motion); execution samples as before.
@@ -110,7 +112,7 @@ class Settings:
     tour_strategy: str = "explore"
     tour_on_device: bool = True
     tour_near_handoff: bool = True
-    zone_follows_device: bool = True
+    zone_follows_device: bool = False
     candidates_in_zone: bool = False
     centre_on_successes: bool = True
     explore_spacing: float = 0.015
