@@ -91,19 +91,6 @@ def relative_change(before: Sensed, after: Sensed) -> float:
     return (after.brightness - before.brightness) / max(before.brightness, 1e-3)
 
 
-def _nearest_reachable(robot: Robot, near: np.ndarray, far: np.ndarray) -> np.ndarray:
-    """The point nearest ``near`` on the segment near → far (``far`` reachable) that the arm
-    reaches (the reachable part of such a segment in front of the base is one piece)."""
-    if robot.reachable(near):
-        return near
-    low, high = 0.0, 1.0
-    for _ in range(12):
-        middle = 0.5 * (low + high)
-        low, high = (low, middle) if robot.reachable(near + middle * (far - near)) else \
-            (middle, high)
-    return near + high * (far - near)
-
-
 def go_to_start(robot: Robot, budget: TickBudget, start: np.ndarray, *, speed: float,
                 standoff_x: float) -> Generator[None, None, MotionResult]:
     """Move the tool to ``start`` without sweeping through the device.
@@ -111,21 +98,13 @@ def go_to_start(robot: Robot, budget: TickBudget, start: np.ndarray, *, speed: f
     Like a gantry: the tool backs straight out to ``standoff_x`` in front of the base (clear of
     anything that sticks out, such as an open drawer), crosses over to the start's height and
     side there, then goes straight forward to the start, stopping at contact
-    (``contact=True``: something is in the way). A tool nearer the base than that (stowed)
-    crosses over as near the base as the arm reaches, then comes forward: a diagonal from the
-    stowed pose would cut the corner of the device's safe zone.
+    (``contact=True``: something is in the way).
     """
     here = robot.tool_position()
     if here[0] > standoff_x:
         yield from budget.run(robot.move_tool(np.array([standoff_x, here[1], here[2]]),
                                               speed=speed))
-        here = robot.tool_position()
     pre = np.array([min(start[0], standoff_x), start[1], start[2]])
-    if here[0] < pre[0] and robot.reachable(pre):
-        cross = _nearest_reachable(robot, np.array([here[0], pre[1], pre[2]]), pre)
-        moved = yield from budget.run(robot.move_tool(cross, speed=speed))
-        if not moved.reached:
-            return moved
     moved = yield from budget.run(robot.move_tool(pre, speed=speed))
     if not moved.reached:
         return moved
