@@ -49,8 +49,8 @@ class Settings:
     base's localization error as the device shows it: where this capture's located reference
     lies (through the pose belief, in the map) minus where all captures of the skill put it on
     average (the errors of many drives average out), ignored beyond ``max_reference_offset`` —
-    off by default: it wins with a base that localizes badly, and costs the drawers' labels with
-    a good one (an open drawer's reference moves with the opening; BENCHMARKS.md, N13 / E13);
+    off by default: it helps a base that localizes badly and costs the drawers' labels with a
+    good one (an open drawer's reference moves with the opening; docs/method.md);
     ``candidates_in_zone`` (off by default: measured worse, BENCHMARKS.md) samples the tour's
     and practice's candidates only inside the device's safe zone as the pose belief places it
     (the skill refuses a target outside it: no label, no motion); execution samples as before.
