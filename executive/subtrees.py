@@ -232,8 +232,8 @@ def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.0
     After every :data:`TOUR_REPARK_STREAK` failures of the complement in a row, or as many
     targets refused in a row (the safe zone, placed by the pose belief, may miss the device from
     one stop), the robot drives to the parking pose again (a stop from which the arm cannot get
-    around the open drawer is not the device's fault either), and a device with ``max_labels`` labels stops the tour with a
-    fault that says so: every label is an arm motion.
+    around the open drawer is not the device's fault either), and a device with ``max_labels``
+    labels stops the tour with a fault that says so: every label is an arm motion.
 
     Both skills sample on the device's region (the settings' ``tour_on_device``) found around
     the located reference — around the point the other skill handed over when that region lies
