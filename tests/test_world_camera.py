@@ -71,6 +71,7 @@ def test_wall_cloud_lies_on_the_known_plane(world):
     dist = np.abs(wall[:, 0] - 0.06)
     assert np.quantile(dist, 0.99) < 0.003
     import open3d as o3d
+    o3d.utility.random.seed(0)          # RANSAC: the same draws every run
     pcd = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(wall))
     (a, b, c, d), inliers = pcd.segment_plane(0.003, 3, 200)
     normal = np.array([a, b, c]) / np.linalg.norm([a, b, c])
