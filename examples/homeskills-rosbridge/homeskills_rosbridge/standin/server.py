@@ -172,10 +172,15 @@ class StandInServer:
         while True:
             now = time.time()
             self.model.step(dt, now)
+            ending = any(goal.status != 2 for goal in self.model.goals.values())
+            if k % TF_EVERY == 0 or ending:
+                # TF goes out before a goal's result, as on a robot whose localisation is current
+                # when Nav2 reports success: a client reading TF on the result sees the pose
+                # that ended the goal, not one 20 ms stale.
+                await self._publish("/tf", self._tf(now))
             await self._goal_messages()
             await self._publish(TOPICS["wrench"], self._wrench(now))
             if k % TF_EVERY == 0:
-                await self._publish("/tf", self._tf(now))
                 await self._publish(TOPICS["joints"], {
                     "header": _header("", now), "name": ["gripper_finger_joint"],
                     "position": [self.model.finger], "velocity": [], "effort": []})
