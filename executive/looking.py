@@ -88,12 +88,13 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
         from perception.device_region import find_device
         seed = int(handles["rng"].integers(2 ** 31))
         region = find_device(frame, cloud, located, seed=seed)
-        if request.device_near is not None and region.found \
-                and _outside_zone(handles, device, region.centre, zone_offset):
+        if request.device_near is not None and _not_the_device(
+                handles, device, region, request.device_near, zone_offset):
             # an open drawer's landmark is the cabinet above it: the front is where the other
             # skill left it
-            region = find_device(frame, cloud, np.asarray(request.device_near, float),
+            around = find_device(frame, cloud, np.asarray(request.device_near, float),
                                  seed=seed)
+            region = around if around.found or region.found else region
     if request.centre is not None:
         centre = np.asarray(request.centre, float)
     elif region is not None and region.found:
@@ -151,6 +152,23 @@ def _outside_zone(handles, device: str, point: np.ndarray,
                   zone_offset: np.ndarray | None) -> bool:
     inside = _in_zone(handles, device, np.asarray(point, float), zone_offset)
     return inside is not None and not bool(inside)
+
+
+def _not_the_device(handles, device: str, region, handed: np.ndarray,
+                    zone_offset: np.ndarray | None) -> bool:
+    """Whether the region found around the located reference is not the device the other
+    skill just left at ``handed`` (base frame): it lies outside the safe zone — or, with the
+    settings' ``handoff_reach`` > 0, none was found or none of its points lies within that
+    reach of ``handed``."""
+    if region.found and _outside_zone(handles, device, region.centre, zone_offset):
+        return True
+    reach = handles["settings"].handoff_reach
+    if reach <= 0:
+        return False
+    if not region.found or len(region.points) == 0:
+        return True
+    gaps = np.linalg.norm(region.points - np.asarray(handed, float).reshape(3), axis=1)
+    return float(gaps.min()) > reach
 
 
 def _zone_offset(handles, device: str, skill: str, located: np.ndarray,

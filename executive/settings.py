@@ -43,14 +43,20 @@ class Settings:
     around the hint — with ``tour_near_handoff`` (False), when the region found around the
     located reference lies outside the device's safe zone (an open drawer's landmark is often the
     cabinet above it), the region found around the point the other skill of the pair handed
-    over (where the drawer's front now is); ``centre_on_successes`` (False) centres later
-    captures on where the skill succeeded before; ``runtime_sigma_scale`` (1) shrinks the search
-    prior at execution; ``zone_follows_device`` (False) moves the device's safe zone with the
-    base's localization error as the device shows it: where this capture's located reference
-    lies (through the pose belief, in the map) minus where all captures of the skill put it on
-    average (the errors of many drives average out), ignored beyond ``max_reference_offset`` —
-    off by default: it helps a base that localizes badly and costs the drawers' labels with a
-    good one (an open drawer's reference moves with the opening; docs/method.md);
+    over (where the drawer's front now is) — and also when no region is found there, or none of
+    its points lies within ``handoff_reach`` (0: only the zone decides; ours 0.05 m) of the
+    handed-over point (a cabinet's rail above an open drawer lies inside the zone);
+    ``centre_on_successes`` (False) centres later captures on where the skill succeeded before;
+    ``runtime_sigma_scale`` (1) shrinks the search prior at execution; ``repark_when_stopped``
+    (False) drives to the device again and captures afresh after an execution try that the
+    safe zone or the arm's reach refused or cut (both are placed by the pose belief; another
+    stop places them differently); ``zone_follows_device`` (False) moves the device's safe zone
+    with the base's localization error as the device shows it: where this capture's located
+    reference lies (through the pose belief, in the map) minus where all captures of the skill
+    put it on average (the errors of many drives average out), ignored beyond
+    ``max_reference_offset`` — off by default: it helps a base that localizes badly and costs
+    the drawers' labels with a good one (an open drawer's reference moves with the opening;
+    docs/method.md);
     ``candidates_in_zone`` (off by default: measured worse, BENCHMARKS.md) samples the tour's
     and practice's candidates only inside the device's safe zone as the pose belief places it
     (the skill refuses a target outside it: no label, no motion); execution samples as before.
@@ -112,7 +118,9 @@ class Settings:
     tour_strategy: str = "explore"
     tour_on_device: bool = True
     tour_near_handoff: bool = True
+    handoff_reach: float = 0.05
     zone_follows_device: bool = False
+    repark_when_stopped: bool = True
     candidates_in_zone: bool = False
     centre_on_successes: bool = True
     explore_spacing: float = 0.015

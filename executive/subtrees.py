@@ -18,7 +18,7 @@ from executive.nodes import (Act, AllPosesConverged, AlreadyDone, Applicable, Ch
                              Converged, Labelled, MarkPoseConverged, NavToDevice, NavToPose, Perceive,
                              Practising, Record, RegisterDevice, SelectPoint, Verify)
 from executive.nodes.conditions import (FailingInARow, RefusedInARow, ResolveBelief,
-                                        WithinLabels, WrongStateSuspected)
+                                        StoppedBySafety, WithinLabels, WrongStateSuspected)
 from executive.nodes.runlog import LogRun
 from executive.nodes.select import LEARNING_STRATEGIES, STRATEGIES
 from homeskills.errors import ConfigError
@@ -67,12 +67,24 @@ def attempt(device: str, skill: str, strategy: str, origin: str = "",
 
 def retry_after_failure(device: str, skill: str, tries: int, strategy: str = "mode",
                         origin: str = "", when_converged: str = "closest",
-                        params: dict | None = None) -> Retry:
+                        params: dict | None = None, repark: bool = False) -> Retry:
     """Act; on failure the negative is recorded and the classifier refit, and the next point is
-    chosen from the same capture — up to ``tries`` executions. SUCCESS on the first success."""
-    return Retry(f"retry {skill} (≤{tries} tries)",
-                 attempt(device, skill, strategy, origin, when_converged, params),
-                 num_failures=tries)
+    chosen from the same capture — up to ``tries`` executions. SUCCESS on the first success.
+
+    With ``repark``, a try that the safety limits refused or cut (the safe zone and the reach
+    are placed by where the base believes it stands) makes the robot drive to the device again
+    and capture afresh before the next try, when the settings' ``repark_when_stopped`` is on:
+    the base stops with another error."""
+    one = attempt(device, skill, strategy, origin, when_converged, params)
+    if repark:
+        one = Selector(f"{skill}, else drive again", memory=True, children=[
+            one,
+            Seq("from a new stop, if the safety limits stopped it", memory=True, children=[
+                StoppedBySafety(device=device, skill=skill),
+                NavToDevice(device=device),
+                Perceive(device=device, skill=skill, purpose="runtime"),
+                Failure(name="tried from a new stop next")])])
+    return Retry(f"retry {skill} (≤{tries} tries)", one, num_failures=tries)
 
 
 BELIEF_STREAK = (3, 6)
@@ -108,14 +120,16 @@ def check_belief(env: BuildEnv, device: str, skill: str,
 
 def retry_with_belief_check(env: BuildEnv, device: str, skill: str, tries: int,
                             strategy: str = "mode", origin: str = "", purpose: str = "runtime",
-                            params: dict | None = None) -> Selector:
+                            params: dict | None = None, repark: bool = False) -> Selector:
     """:func:`retry_after_failure`; when every try failed, :func:`check_belief` and, if the
     device was in the other state, ``tries`` more from a fresh capture."""
     return Selector(f"{skill}, else check the belief", memory=True, children=[
-        retry_after_failure(device, skill, tries, strategy, origin, params=params),
+        retry_after_failure(device, skill, tries, strategy, origin, params=params,
+                            repark=repark),
         Seq(f"belief corrected: {skill} again", memory=True, children=[
             check_belief(env, device, skill, streak=(1, 1), purpose=purpose, origin=origin),
-            retry_after_failure(device, skill, tries, strategy, origin, params=params)])])
+            retry_after_failure(device, skill, tries, strategy, origin, params=params,
+                                repark=repark)])])
 
 
 def complementary_swap(env: BuildEnv, device: str, skill: str, tries: int = 10,
@@ -311,12 +325,16 @@ def operate(env: BuildEnv, device: str, skill: str, tries: int = 3,
 
     With ``skip_if_done`` nothing moves when the skill's own last success on the device already
     left it in the end state (the light is already off): acting would only fail and teach the
-    learner a wrong negative. When every try failed, the belief about the device is checked
-    (:func:`retry_with_belief_check`). Every operation writes one run record to the store."""
+    learner a wrong negative. A try that the safety limits refused or cut is followed by a
+    drive to the device and a fresh capture (``repark_when_stopped``: the zone and the reach
+    are placed by where the base believes it stands). When every try failed, the belief about
+    the device is checked (:func:`retry_with_belief_check`). Every operation writes one run
+    record to the store."""
     act = Seq(f"operate {device}: {skill}", memory=True, children=[
         NavToDevice(device=device),
         Perceive(device=device, skill=skill, purpose="runtime"),
-        retry_with_belief_check(env, device, skill, tries, strategy, params=params)])
+        retry_with_belief_check(env, device, skill, tries, strategy, params=params,
+                                repark=True)])
     if skip_if_done:
         act = Selector(f"{skill} on {device} unless done", memory=True, children=[
             AlreadyDone(device=device, skill=skill), act])

@@ -28,6 +28,7 @@ class Outcome:
     next_point: np.ndarray | None = None   # base frame; None when there is nothing to hand on
     reason: str = ""                        # shown in logs and traces
     refused: bool = False                   # True when the skill refused to move at all
+    guarded: bool = False                   # True when the safe zone's guard cut or stopped it
 
 
 @dataclass(frozen=True)
@@ -103,9 +104,9 @@ class Skill(ABC):
         generator returns ``Outcome(success=False, refused=True, reason=...)`` without yielding.
         With a ``safe_zone``, ``run`` gets a :class:`~skills.guard.ZoneGuard` view of the robot
         that keeps every arm motion in the zone (cut at its edge, refused, or stopped when
-        something carries the tool out); a run where the guard had to act is a failure whose
-        reason is the first thing it did. However the run ends — returned, raised or closed
-        early — the arm is stopped and the gripper opened.
+        something carries the tool out); a run where the guard had to act is a failure
+        (``guarded=True``) whose reason is the first thing it did. However the run ends —
+        returned, raised or closed early — the arm is stopped and the gripper opened.
         """
         point = np.asarray(point, dtype=float).reshape(3)
         if not np.all(np.isfinite(point)):
@@ -126,5 +127,6 @@ class Skill(ABC):
                             f"expected an Outcome")
         if guard is not None and guard.violations:
             said = f" (the skill reported: {outcome.reason})" if outcome.reason else ""
-            return Outcome(False, outcome.next_point, f"safe zone: {guard.violations[0]}{said}")
+            return Outcome(False, outcome.next_point, f"safe zone: {guard.violations[0]}{said}",
+                           guarded=True)
         return outcome

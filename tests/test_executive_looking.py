@@ -147,3 +147,48 @@ def test_the_safe_zone_follows_the_device_by_the_average_of_every_sighting(sessi
     zone = session.home.devices[DEVICE].safe_zone
     moved = zone.moved(offsets[-1])
     assert np.allclose(np.asarray(moved.center) - zone.center, offsets[-1])
+
+
+def test_the_tour_samples_near_the_handed_over_point_when_nothing_is_found_where_located(
+        tmp_path, monkeypatch):
+    """canal_flat's oak drawer, open 22 cm, its close's landmark located on the cabinet's rail
+    above the drawer (as a seed of S15 had it): inside the safe zone, and no device region is
+    found on the flat rail. With ``handoff_reach`` the tour then looks around where the
+    drawer.open pull left the front, and its candidates lie on the open front; without it (0,
+    the default) they stay on the cabinet, 22 cm behind."""
+    import dataclasses
+    import executive.looking as looking
+    device = "oak_drawer"
+    session = open_session("canal_flat", tmp_path / "s.sqlite", seed=0, image_size=(160, 120),
+                           persist_world=False)
+    try:
+        stop, spec = session.home.tour_stop(device), session.home.devices[device]
+        pose = stop.parking_pose
+        session.store.add_device(DeviceRecord(
+            name=device, home=session.home.name, kind="drawer", skills=tuple(stop.skills),
+            parking_pose=(pose.x, pose.y, pose.theta), hint=np.asarray(stop.hint, float),
+            practice_poses=()))
+        session.world.set_device_state(device, open=0.22)
+        session.world.place_robot(pose)
+        outward = np.asarray(spec.safe_zone.outward, float)
+        front = looking.map_to_base(np.asarray(stop.hint) + 0.22 * outward, pose)
+        rail = np.asarray(spec.position) + [0, 0, 0.09]        # the cabinet above the front
+        assert spec.safe_zone.contains_map(rail)
+        real_locate = looking._locate
+
+        def on_the_rail(*args):
+            located, score, shift = real_locate(*args)
+            return looking.map_to_base(rail, pose), score, shift
+        monkeypatch.setattr(looking, "_locate", on_the_rail)
+        depth = {}
+        for reach in (0.05, 0.0):
+            handles = dict(session.handles(), rng=np.random.default_rng(1))
+            handles["settings"] = dataclasses.replace(handles["settings"], handoff_reach=reach)
+            capture = finish(look(handles, LookRequest(device, "drawer.close", 60,
+                                                       fit_basis=True, on_device=True,
+                                                       device_near=front)))
+            depth[reach] = np.abs((capture.points - front)[:, 0])     # the base faces it
+        assert np.all(depth[0.05] < 0.06), np.percentile(depth[0.05], [50, 100])
+        assert np.median(depth[0.0]) > 0.15, np.percentile(depth[0.0], [0, 50])
+    finally:
+        session.close()

@@ -126,3 +126,26 @@ def test_a_tour_that_keeps_refusing_drives_to_the_parking_pose_again(handles):
     assert sum(n.startswith("nav_to_device") for n in finished) == 3
     assert sum(n.startswith("refused_in_a_row") for n in finished) == 2
     assert sum(handles["store"].counts(DEVICE, ON)) == 0
+
+
+@pytest.mark.parametrize("repark", [True, False])
+def test_a_try_the_safety_limits_stopped_is_tried_again_from_a_new_stop(handles, repark):
+    """operate: a try refused before any motion (here: a safe zone nowhere near the device)
+    makes the robot drive to the device again and capture afresh before the next try —
+    once per such try, within the same ``tries``; with ``repark_when_stopped`` off it retries
+    from the first stop, as the paper does."""
+    import dataclasses
+    from executive.tracing import Tracer
+    from skills.zone import SafeZone
+    env = BuildEnv(handles["home"], handles["registry"])
+    run_tree(tour(env, DEVICE), context=Context(origin="tour"), **handles)
+    handles["home"].devices[DEVICE].safe_zone = SafeZone((5.0, 5.0, 1.0), (0.05, 0.05, 0.05))
+    handles["settings"] = dataclasses.replace(handles["settings"], repark_when_stopped=repark)
+    tracer = Tracer()
+    result = run_tree(operate(env, DEVICE, ON, tries=3, skip_if_done=False),
+                      context=Context(origin="runtime"), tracer=tracer, **handles)
+    assert result.status.name == "FAILURE" and not result.fault
+    finished = [e["node"].rsplit("/", 1)[-1] for e in tracer.events if e["status"] == "SUCCESS"]
+    navigations = sum(n.startswith("nav_to_device") for n in finished)
+    stopped = any(n.startswith("stopped_by_safety") for n in finished)
+    assert (navigations, stopped) == ((4, True) if repark else (1, False))

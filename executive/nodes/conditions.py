@@ -10,8 +10,8 @@ from executive.nodes.base import ExecutiveNode, Status
 from skills.params import REQUIRED, Param
 
 __all__ = ["Converged", "Labelled", "Applicable", "AllPosesConverged", "WrongStateSuspected",
-           "ResolveBelief", "FailingInARow", "RefusedInARow", "WithinLabels", "last_success",
-           "suspicious_streak"]
+           "ResolveBelief", "FailingInARow", "RefusedInARow", "StoppedBySafety", "WithinLabels",
+           "last_success", "suspicious_streak"]
 
 
 def last_success(store, context, device: str) -> str | None:
@@ -123,6 +123,28 @@ class RefusedInARow(ExecutiveNode):
             self.context.refused_in_a_row[device] = 0
             return self.succeed(f"{refused} targets on '{device}' refused in a row")
         return self.fail(f"{refused} target(s) on '{device}' refused in a row")
+
+
+class StoppedBySafety(ExecutiveNode):
+    """SUCCESS when the skill's last try was refused before any motion (outside the device's
+    safe zone, out of reach) or cut by the zone's guard — limits placed by where the base
+    believes it stands, which another stop places differently — and the settings'
+    ``repark_when_stopped`` is on; FAILURE otherwise."""
+
+    kind = "stopped_by_safety"
+    summary = "SUCCESS when the skill's last try was refused or cut by the safety limits."
+    parameters = (
+        Param("device", str, REQUIRED, "device name"),
+        Param("skill", str, REQUIRED, "skill whose last outcome is read"),
+    )
+
+    def step(self) -> Status:
+        if not self.handles["settings"].repark_when_stopped:
+            return self.fail("repark_when_stopped is off")
+        outcome = self.context.state(self.config["device"], self.config["skill"]).outcome
+        if outcome is not None and not outcome.success and (outcome.refused or outcome.guarded):
+            return self.succeed(f"stopped by the safety limits: {outcome.reason}")
+        return self.fail("the last try was not stopped by the safety limits")
 
 
 class WithinLabels(ExecutiveNode):
