@@ -82,7 +82,10 @@ def retry_after_failure(device: str, skill: str, tries: int, strategy: str = "mo
             Seq("from a new stop, if the safety limits stopped it", memory=True, children=[
                 StoppedBySafety(device=device, skill=skill),
                 NavToDevice(device=device),
-                Perceive(device=device, skill=skill, purpose="runtime"),
+                # a push the guard cut may have left the drawer nearly shut, where the close's
+                # prior finds nothing: an ordinary failure, and the next tries use the earlier
+                # capture (taken from the earlier stop; the zone still guards every motion)
+                Perceive(device=device, skill=skill, purpose="runtime", if_unseen="failure"),
                 Failure(name="tried from a new stop next")])])
     return Retry(f"retry {skill} (≤{tries} tries)", one, num_failures=tries)
 
