@@ -101,10 +101,14 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
         centre = region.centre
     else:
         centre = located + _success_offset(handles, device, skill)
-    sigma = request.sigma if request.sigma else \
-        np.asarray(handles["registry"].get(skill).search_sigma, float) * request.sigma_scale
-    centre = _in_view(cloud, [centre, located, believed], sigma,
-                      settings.max_reference_offset, device)
+    full = np.asarray(handles["registry"].get(skill).search_sigma, float)
+    sigma = request.sigma if request.sigma else full * request.sigma_scale
+    tries = [(centre, sigma), (located, sigma), (believed, sigma)]
+    if not request.sigma and request.sigma_scale < 1:
+        # the narrowed prior may miss a front a few centimetres deeper than usual: the full
+        # prior around the same centre comes before the located reference (a cabinet's rail)
+        tries.insert(1, (centre, full))
+    centre, sigma = _in_view(cloud, tries, settings.max_reference_offset, device)
     allowed = region.near if region is not None and region.found else None
     in_zone = _in_zone(handles, device, cloud.points, zone_offset) if request.in_zone else None
     if in_zone is not None:
@@ -194,18 +198,19 @@ def _zone_offset(handles, device: str, skill: str, located: np.ndarray,
     return offset
 
 
-def _in_view(cloud, centres: list[np.ndarray], sigma, limit: float, device: str
-             ) -> np.ndarray:
-    """The first of ``centres`` with cloud points within 3 σ of it (the device may not be
-    where the learned prior expects it: a drawer that is not open after all)."""
+def _in_view(cloud, tries: list[tuple[np.ndarray, Any]], limit: float, device: str
+             ) -> tuple[np.ndarray, Any]:
+    """The first (centre, σ) of ``tries`` with cloud points within 3 σ of the centre (the
+    device may not be where the learned prior expects it: a drawer that is not open after
+    all)."""
     from perception.candidates import prior_log_weights
-    sigma = np.broadcast_to(np.asarray(sigma, float), (3,))
     nearest = np.inf
-    for centre in centres:
+    for centre, sigma in tries:
+        spread = np.broadcast_to(np.asarray(sigma, float), (3,))
         nearest = min(nearest, float(np.linalg.norm(cloud.points[cloud.nearest(centre)]
                                                     - centre)))
-        if nearest <= limit and prior_log_weights(cloud.points, centre, sigma).max() >= -4.5:
-            return centre
+        if nearest <= limit and prior_log_weights(cloud.points, centre, spread).max() >= -4.5:
+            return centre, sigma
     raise PerceptionError(f"device '{device}' is out of view: the nearest point of the cloud "
                           f"is {nearest:.2f} m from its reference")
 

@@ -47,7 +47,9 @@ class Settings:
     its points lies within ``handoff_reach`` (0: only the zone decides; ours 0.05 m) of the
     handed-over point (a cabinet's rail above an open drawer lies inside the zone);
     ``centre_on_successes`` (False) centres later captures on where the skill succeeded before;
-    ``runtime_sigma_scale`` (1) shrinks the search prior at execution; ``repark_when_stopped``
+    ``runtime_sigma_scale`` (1) shrinks the search prior at execution (the full prior around
+    the same centre is tried before the located reference when the shrunk one sees no point
+    there); ``repark_when_stopped``
     (False) drives to the device again and captures afresh after an execution try that the
     safe zone or the arm's reach refused or cut (both are placed by the pose belief; another
     stop places them differently); ``zone_follows_device`` (False) moves the device's safe zone

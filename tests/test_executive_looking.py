@@ -192,3 +192,31 @@ def test_the_tour_samples_near_the_handed_over_point_when_nothing_is_found_where
         assert np.median(depth[0.0]) > 0.15, np.percentile(depth[0.0], [0, 50])
     finally:
         session.close()
+
+
+def test_a_narrowed_runtime_prior_that_misses_the_front_widens_before_leaving_it(
+        session, monkeypatch):
+    """Execution narrows the search prior (``runtime_sigma_scale``) around where the skill
+    succeeded before. An open drawer's front 4 cm deeper than that centre has no point within
+    the narrowed prior's 3 σ; the capture then tries the skill's full prior around the same
+    centre — candidates on the front — before the located reference. With the σ given instead
+    (no widening) nothing here is in view."""
+    import executive.looking as looking
+    from perception.errors import PerceptionError
+    _register(session)
+    stop = session.home.tour_stop(DEVICE)
+    session.world.set_device_state(DEVICE, open=0.2)
+    session.world.place_robot(stop.parking_pose)
+    first = _look(session)                     # cuts the landmark, locates the reference
+    front = np.median(first.points, axis=0)    # its candidates lie on the open front
+    in_air = front + [-0.04, 0.0, 0.0] - first.located
+    monkeypatch.setattr(looking, "_success_offset", lambda *args: in_air)
+
+    def runtime_look(**kw):
+        handles = dict(session.handles(), rng=np.random.default_rng(1))
+        return finish(look(handles, LookRequest(DEVICE, "drawer.close", 60, sigma_scale=0.5,
+                                                **kw)))
+    depth = np.abs(runtime_look().points - front)[:, 0]
+    assert np.median(depth) < 0.03, np.percentile(depth, [50, 90])
+    with pytest.raises(PerceptionError, match="out of view"):
+        runtime_look(sigma=0.01)               # the narrowed prior's depth σ, given
