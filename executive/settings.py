@@ -47,18 +47,17 @@ class Settings:
     its points lies within ``handoff_reach`` (0: only the zone decides; ours 0.05 m) of the
     handed-over point (a cabinet's rail above an open drawer lies inside the zone);
     ``centre_on_successes`` (False) centres later captures on where the skill succeeded before;
-    ``runtime_sigma_scale`` (1) shrinks the search prior at execution (the full prior around
-    the same centre is tried before the located reference when the shrunk one sees no point
-    there); ``repark_when_stopped``
-    (False) drives to the device again and captures afresh after an execution try that the
-    safe zone or the arm's reach refused or cut (both are placed by the pose belief; another
-    stop places them differently); ``zone_follows_device`` (False) moves the device's safe zone
-    with the base's localization error as the device shows it: where this capture's located
-    reference lies (through the pose belief, in the map) minus where all captures of the skill
-    put it on average (the errors of many drives average out), ignored beyond
-    ``max_reference_offset`` — off by default: it helps a base that localizes badly and costs
-    the drawers' labels with a good one (an open drawer's reference moves with the opening;
-    docs/method.md);
+    ``runtime_sigma_scale`` (1) shrinks the search prior at execution (the full prior around the
+    same centre is tried before the located reference when the shrunk one sees no point there);
+    ``repark_when_stopped`` (False) drives to the device again and captures afresh after an
+    execution try that the safe zone or the arm's reach refused or cut (both are placed by the
+    pose belief; another stop places them differently); ``zone_follows_device`` (False) moves
+    the device's safe zone with the base's localization error as the device shows it: where this
+    capture's located reference lies (through the pose belief, in the map) minus where all
+    captures of the skill put it on average (the errors of many drives average out), ignored
+    beyond ``max_reference_offset`` — off by default: it helps a base that localizes badly and
+    costs the drawers' labels with a good one (an open drawer's reference moves with the
+    opening; docs/method.md);
     ``candidates_in_zone`` (off by default: measured worse, BENCHMARKS.md) samples the tour's
     and practice's candidates only inside the device's safe zone as the pose belief places it
     (the skill refuses a target outside it: no label, no motion); execution samples as before.
