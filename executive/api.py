@@ -207,7 +207,9 @@ def operate(session, device: str, skill: str, *, tries: int = 3, strategy: str =
     result = _run(session, root, context, trace)
     _check(result, f"operating '{device}'")
     state = context.state(device, skill)
-    reason = state.outcome.reason if state.outcome is not None else result.message
+    # the last try's reason, also when a fresh capture came after it (a drive again, a check)
+    last = state.last_outcome
+    reason = last.reason if last is not None and last.reason else result.message
     tries_made = sum(1 for e in context.log if (e["device"], e["skill"]) == (device, skill))
     return OperateResult(device, skill, result.ok, tries_made, reason, result)
 

@@ -67,7 +67,8 @@ class SkillState:
     decision: np.ndarray | None = None               # (M,) SVM decision of every candidate at
                                                      # the last selection (None: no classifier)
     choice_reason: str = ""                          # why SelectPoint chose `selected`
-    outcome: Outcome | None = None                   # last outcome of Act
+    outcome: Outcome | None = None                   # last outcome of Act on `capture`
+    last_outcome: Outcome | None = None              # last outcome of Act, on any capture
     handoff: np.ndarray | None = None                # next_point given by the complement's success
     tries: int = 0                                   # Act executions since the last Perceive
     labels: int = 0                                  # examples recorded since the last Perceive

@@ -51,7 +51,10 @@ class Settings:
     same centre is tried before the located reference when the shrunk one sees no point there);
     ``repark_when_stopped`` (False) drives to the device again and captures afresh after an
     execution try that the safe zone or the arm's reach refused or cut (both are placed by the
-    pose belief; another stop places them differently); ``zone_follows_device`` (False) moves
+    pose belief; another stop places them differently); ``look_again_when_moved`` (False), after
+    an execution try that failed but moved the device (a push that stayed in contact over
+    centimetres), tries the complement once from a fresh capture to learn which state the device
+    is in, and captures afresh for the next try; ``zone_follows_device`` (False) moves
     the device's safe zone with the base's localization error as the device shows it: where this
     capture's located reference lies (through the pose belief, in the map) minus where all
     captures of the skill put it on average (the errors of many drives average out), ignored
@@ -122,6 +125,7 @@ class Settings:
     handoff_reach: float = 0.05
     zone_follows_device: bool = False
     repark_when_stopped: bool = True
+    look_again_when_moved: bool = True
     candidates_in_zone: bool = False
     centre_on_successes: bool = True
     explore_spacing: float = 0.015

@@ -29,6 +29,8 @@ class Outcome:
     reason: str = ""                        # shown in logs and traces
     refused: bool = False                   # True when the skill refused to move at all
     guarded: bool = False                   # True when the safe zone's guard cut or stopped it
+    moved: bool = False                     # True when a failed try moved the device: its state
+                                            # is no longer what the robot believed
 
 
 @dataclass(frozen=True)
@@ -128,5 +130,5 @@ class Skill(ABC):
         if guard is not None and guard.violations:
             said = f" (the skill reported: {outcome.reason})" if outcome.reason else ""
             return Outcome(False, outcome.next_point, f"safe zone: {guard.violations[0]}{said}",
-                           guarded=True)
+                           guarded=True, moved=outcome.moved)
         return outcome

@@ -75,13 +75,15 @@ def test_skill_works_in_the_simulated_home(worlds_by_home, home, device, name):
         changed = really_changed(name, before, world.ground_truth(device))
         assert changed is expected, f"{name} at {where}: device changed={changed}"
         assert outcome.success is expected, outcome.reason
+        assert not outcome.moved, outcome.reason     # a failure here moved nothing
         assert ticks <= SKILLS[name].max_ticks
 
 
 def test_drawer_close_sees_a_front_left_standing_proud():
     """Pushed 1.5 cm above the front's top edge, the palm (4.5 cm behind the fingertips) closes the drawer until the fingers
     meet the cabinet frame — a finger's length (4 cm) short. The tool was blocked in contact,
-    so touch alone says closed; the look after the push sees the front standing proud."""
+    so touch alone says closed; the look after the push sees the front standing proud, and the
+    failed push says it moved the drawer."""
     from worlds.sim import SimWorld
     with SimWorld("aware_home", seed=4, image_size=(160, 120)) as world:
         device = "white_ikea_drawer"
@@ -103,3 +105,4 @@ def test_drawer_close_sees_a_front_left_standing_proud():
         assert verdicts[0.0].success, verdicts[0.0].reason          # touch alone is fooled
         checked = verdicts[DrawerClose().config["flush_margin"]]
         assert not checked.success and "proud" in checked.reason, checked.reason
+        assert checked.moved and not verdicts[0.0].moved    # it moved the drawer: look again

@@ -149,3 +149,50 @@ def test_a_try_the_safety_limits_stopped_is_tried_again_from_a_new_stop(handles,
     navigations = sum(n.startswith("nav_to_device") for n in finished)
     stopped = any(n.startswith("stopped_by_safety") for n in finished)
     assert (navigations, stopped) == ((4, True) if repark else (1, False))
+
+
+@pytest.mark.parametrize("look", [True, False])
+def test_a_try_that_moved_the_device_is_followed_by_its_complement_once(tmp_path, look):
+    """operate: a try that failed but moved the device (``Outcome.moved``: a push that closed
+    the drawer and was cut before it felt the end) is followed by the complement once, from a
+    fresh capture; the complement succeeds, so the failure is marked wrong_state and the skill
+    succeeds at its second try. With ``look_again_when_moved`` off the skill retries from the
+    same capture and never runs the complement before its tries are spent."""
+    import dataclasses
+    from executive.tracing import Tracer
+    from skills.api import Outcome
+    on, off = scripted_pair(lambda p: p[2] > 1.0)
+    calls = []
+
+    class MovesOnce(on):
+        def run(self, robot, point):
+            calls.append(point)
+            outcome = yield from super().run(robot, point)
+            if len(calls) == 1:
+                return Outcome(False, point, "scripted: moved it, then lost contact", moved=True)
+            return outcome
+
+    handles = stand_in_handles(tmp_path / "s.db", seed=2, skills=(MovesOnce, off))
+    try:
+        env = BuildEnv(handles["home"], handles["registry"])
+        run_tree(tour(env, DEVICE), context=Context(origin="tour"), **handles)
+        calls.clear()
+        handles["settings"] = dataclasses.replace(handles["settings"],
+                                                  look_again_when_moved=look)
+        tracer = Tracer()
+        context = Context(origin="runtime")
+        result = run_tree(operate(env, DEVICE, ON, tries=3, skip_if_done=False),
+                          context=context, tracer=tracer, **handles)
+        assert result.status.name == "SUCCESS" and not result.fault
+        skills_run = [e["skill"] for e in context.log]
+        runtime = handles["store"].examples(DEVICE, ON, origin="runtime")
+        if look:
+            assert skills_run[:3] == [ON, OFF, ON] and skills_run.count(OFF) == 1
+            assert runtime[0].status == "wrong_state" and runtime[-1].label
+            assert all(e.status == "ok" for e in runtime[1:])
+            assert runtime[1].frame_id != runtime[0].frame_id       # a fresh capture after it
+        else:
+            assert skills_run[:2] == [ON, ON] and OFF not in skills_run
+            assert len({e.frame_id for e in runtime}) == 1
+    finally:
+        handles["store"].close()

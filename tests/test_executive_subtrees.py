@@ -187,7 +187,8 @@ def test_retry_after_failure_records_and_reselects_from_the_same_capture(session
     assert [k for k in leaf_order(tracer) if k.isidentifier()] == [
                                   "nav_to_device", "perceive",
                                   "select_point", "act", "record", "verify",
-                                  "stopped_by_safety",      # an ordinary miss: no new stop
+                                  "moved_the_device",       # an ordinary miss: no check
+                                  "stopped_by_safety",      # nor a new stop
                                   "select_point", "act", "record", "verify"]
     assert session["store"].discard("t1") == 2
 

@@ -85,7 +85,7 @@ class Act(GeneratorNode):
             return self.fail(f"skill plugin '{skill_name}' returned {type(outcome).__name__}, "
                              f"expected an Outcome; nothing recorded")
         state = self.context.state(device, skill_name)
-        state.outcome = outcome
+        state.outcome = state.last_outcome = outcome
         state.tries += 1
         if outcome.success:
             self.context.last_success[device] = skill_name

@@ -10,7 +10,8 @@ from executive.nodes.base import ExecutiveNode, Status
 from skills.params import REQUIRED, Param
 
 __all__ = ["Converged", "Labelled", "Applicable", "AllPosesConverged", "WrongStateSuspected",
-           "ResolveBelief", "FailingInARow", "RefusedInARow", "StoppedBySafety", "WithinLabels",
+           "ResolveBelief", "FailingInARow", "RefusedInARow", "StoppedBySafety", "MovedTheDevice",
+           "WithinLabels",
            "last_success", "suspicious_streak"]
 
 
@@ -145,6 +146,27 @@ class StoppedBySafety(ExecutiveNode):
         if outcome is not None and not outcome.success and (outcome.refused or outcome.guarded):
             return self.succeed(f"stopped by the safety limits: {outcome.reason}")
         return self.fail("the last try was not stopped by the safety limits")
+
+
+class MovedTheDevice(ExecutiveNode):
+    """SUCCESS when the skill's last try failed but moved the device (``Outcome.moved``: a push
+    that stayed in contact over centimetres, a pull that held) — it may now be where the skill
+    leads, or between — and the settings' ``look_again_when_moved`` is on; FAILURE otherwise."""
+
+    kind = "moved_the_device"
+    summary = "SUCCESS when the skill's last try failed but moved the device."
+    parameters = (
+        Param("device", str, REQUIRED, "device name"),
+        Param("skill", str, REQUIRED, "skill whose last outcome is read"),
+    )
+
+    def step(self) -> Status:
+        if not self.handles["settings"].look_again_when_moved:
+            return self.fail("look_again_when_moved is off")
+        outcome = self.context.state(self.config["device"], self.config["skill"]).outcome
+        if outcome is not None and not outcome.success and outcome.moved:
+            return self.succeed(f"the failed try moved the device: {outcome.reason}")
+        return self.fail("the last try did not move the device")
 
 
 class WithinLabels(ExecutiveNode):
@@ -299,7 +321,9 @@ class ResolveBelief(ExecutiveNode):
     ``skill`` since the previous success on the device are marked ``wrong_state`` (kept, never
     trained on) and the belief is now the complement's success — SUCCESS. The complement failed:
     the belief was right; the check's own failures are marked ``wrong_state`` (the complement
-    could not have succeeded from that state) — FAILURE.
+    could not have succeeded from that state) — FAILURE. The complement was refused before any
+    motion (its target outside the safe zone as this stop places it): nothing was learned —
+    FAILURE, the belief kept unchecked.
     """
 
     kind = "resolve_belief"
@@ -316,6 +340,9 @@ class ResolveBelief(ExecutiveNode):
         if probe is None:
             return self.fail(f"no check of '{device}' with '{complement}' ran")
         store = self.store
+        if probe.refused:
+            return self.fail(f"belief kept, unchecked: '{complement}' was refused before any "
+                             f"motion ({probe.reason}), which says nothing about '{device}'")
         if not probe.success:
             marked = store.mark_wrong_state(device, complement,
                                             after_id=store.newest_id(device, skill))

@@ -71,7 +71,7 @@ class LogRun(py_trees.decorators.Decorator):
                                 duration=time.time() - started))
 
     def _ending(self, status: Status, tries: int, context) -> tuple[str, str]:
-        last = context.state(self.device, self.skill).outcome
+        last = context.state(self.device, self.skill).last_outcome
         said = last.reason if last is not None and last.reason else ""
         if context.fault is not None:
             return "fault", context.fault

@@ -126,8 +126,9 @@ class DrawerOpen(_Drawer):
         if robot.reachable(clear):
             yield from budget.run(robot.move_tool(clear, speed=cfg["transit_speed"]))
         ok = self.verify(before, after)
+        moved = not ok and after.values["held_travel"] >= MOVED_TRAVEL
         return Outcome(ok, next_point, f"pulled {after.values['held_travel'] * 100:.1f} cm "
-                                       f"while holding")
+                                       f"while holding", moved=moved)
 
     def verify(self, before: Sensed, after: Sensed) -> bool:
         """Held something at the start and travelled ``min_travel`` while still holding it."""
@@ -215,7 +216,8 @@ class DrawerClose(_Drawer):
         else:
             ending = "until the drawer stopped against the cabinet"
         return Outcome(ok, stop_point, f"pushed {track['travel'] * 100:.1f} cm in contact, "
-                                       f"{ending}")
+                                       f"{ending}",
+                       moved=not ok and before.contact and track["travel"] >= MOVED_TRAVEL)
 
     def verify(self, before: Sensed, after: Sensed) -> bool:
         """The tool stayed in contact while it travelled at least ``min_travel``, the push
@@ -226,6 +228,11 @@ class DrawerClose(_Drawer):
                     and after.values.get("contact_travel", 0.0) >= self.config["min_travel"]
                     and after.values.get("stopped", 0.0) > 0.5
                     and after.values.get("proud", 0.0) <= PROUD_LIMIT)
+
+
+MOVED_TRAVEL = 0.02
+"""Metres a failed pull held, or a failed push stayed in contact, over which the try moved the
+drawer (``Outcome.moved``): it may now be shut, or open, whatever the robot believed."""
 
 
 PROUD_LIMIT = 0.25
