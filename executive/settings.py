@@ -93,7 +93,11 @@ class Settings:
     Lifelong: a runtime label down-weights older labels it contradicts within
     ``supersede_radius`` m by ``supersede_factor`` (paper: radius 0, off); ``forget_radius``
     (> ``supersede_radius``) down-weights every older label within it, of either class; the
-    centre of the next search weighs the successes the same way; ``training_window`` (0: all)
+    centre of the next search weighs the successes the same way; ``drift_radius`` (paper: 0,
+    off; ours 0.03 m) looks for one vector, up to that long, by which the older examples moved
+    to the places where the newest runtime labels agree with them (an arm whose calibration
+    drifted) and fits on the older examples moved by it (``learning.drift``);
+    ``training_window`` (0: all)
     fits on the newest ``training_window // 2`` successes and as many failures only.
     """
 
@@ -139,6 +143,7 @@ class Settings:
     supersede_radius: float = 0.015
     supersede_factor: float = 0.2
     forget_radius: float = 0.0
+    drift_radius: float = 0.03
     training_window: int = 400
 
     def models(self, store: Any) -> Any:
@@ -156,7 +161,7 @@ class Settings:
                            supersede_radius=self.supersede_radius,
                            supersede_factor=self.supersede_factor,
                            forget_radius=self.forget_radius, window=self.training_window,
-                           prior_kinds=self.prior_kinds)
+                           prior_kinds=self.prior_kinds, drift_radius=self.drift_radius)
 
     def feature_space(self) -> Any:
         """What the classifiers see of a candidate (``learning.models.FeatureSpace``)."""

@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from learning.drift import Drift, estimate_drift
 from learning.errors import StoreError
 from learning.priors import prior_weights
 from learning.recency import supersede_weights
@@ -92,7 +93,8 @@ class SkillModels:
     def __init__(self, store: Any, space: FeatureSpace | None = None, *, priors: Any = None,
                  prior_weight: float = 1.0, prior_half: float = 10.0,
                  supersede_radius: float = 0.0, supersede_factor: float = 0.2,
-                 forget_radius: float = 0.0, window: int = 0, prior_kinds=()):
+                 forget_radius: float = 0.0, window: int = 0, prior_kinds=(),
+                 drift_radius: float = 0.0):
         self.store = store
         self.prior_kinds = tuple(prior_kinds)
         self.space = space or FeatureSpace()
@@ -102,6 +104,8 @@ class SkillModels:
             float(supersede_factor)
         self.forget_radius = float(forget_radius)
         self.window = int(window)
+        self.drift_radius = float(drift_radius)
+        self.drifts: dict[tuple[str, str], Drift] = {}
         self._cache: dict[tuple[str, str, int], tuple[tuple, BalancedSVM | None]] = {}
 
     def get(self, device: str, skill: str) -> BalancedSVM | None:
@@ -139,6 +143,8 @@ class SkillModels:
         if drop:                    # that the classifier of k labels ago differs by them only
             raw = None if raw is None else raw[:-drop]
             geometry, y, origins = geometry[:-drop], y[:-drop], origins[:-drop]
+        drift = self._drift(device, skill, geometry, y, origins, record=not drop)
+        geometry = _moved(geometry, drift)
         weights = supersede_weights(geometry, y, radius=self.supersede_radius,
                                     factor=self.supersede_factor,
                                     forget_radius=self.forget_radius,
@@ -146,7 +152,7 @@ class SkillModels:
             if self.space.uses_geometry else np.ones(len(y))
         borrowed = self.borrowed(device, skill)
         if len(borrowed):
-            geometry = np.vstack([geometry, borrowed.geometry])
+            geometry = np.vstack([geometry, borrowed.geometry + drift.offset])
             y = np.concatenate([y, borrowed.labels])
             weights = np.concatenate([weights, prior_weights(
                 len(borrowed), n_own, weight=self.prior_weight, half=self.prior_half)])
@@ -203,6 +209,8 @@ class SkillModels:
         geometry = points - references
         keep = np.all(np.isfinite(geometry), axis=1)
         geometry, y, origins = geometry[keep], y[keep], origins[keep]
+        geometry = _moved(geometry, self._drift(device, skill, geometry, y, origins,
+                                                record=False))
         wins = y == 1
         if not wins.any():
             return np.zeros(3)
@@ -213,6 +221,17 @@ class SkillModels:
         if np.all(weights == 1.0):
             return geometry[wins].mean(axis=0)
         return np.average(geometry[wins], axis=0, weights=weights)
+
+    def _drift(self, device: str, skill: str, geometry: np.ndarray, y: np.ndarray,
+               origins: np.ndarray, *, record: bool) -> Drift:
+        """The arm drift the skill's newest runtime labels show (``drift_radius`` 0: none)."""
+        if not (self.drift_radius > 0 and self.space.uses_geometry):
+            return Drift(len(y), np.zeros(3))
+        drift = estimate_drift(geometry, y, origins == "runtime", length=self.space.length,
+                               radius=self.drift_radius)
+        if record:
+            self.drifts[(device, skill)] = drift
+        return drift
 
     def borrowed(self, device: str, skill: str):
         """The examples borrowed from other devices of this device's kind (none without a
@@ -228,3 +247,12 @@ class SkillModels:
         if self.prior_kinds and record.kind not in self.prior_kinds:
             return PriorExamples.empty()
         return self.priors.examples(record.kind, skill, home=record.home, device=device)
+
+
+def _moved(geometry: np.ndarray, drift: Drift) -> np.ndarray:
+    """``geometry`` with the examples before the drift moved by its offset."""
+    if not drift.found:
+        return geometry
+    geometry = np.array(geometry, float)
+    geometry[:drift.since] += drift.offset
+    return geometry

@@ -92,6 +92,10 @@ class SelectPoint(ExecutiveNode):
                 return self.fail(reason)
         state.selected = int(choice)
         state.point = np.asarray(capture.points[choice], float)
+        drift = getattr(self.models, "drifts", {}).get((device, skill))
+        if drift is not None and drift.found:
+            reason += (f" (the arm drifted: the examples before label {drift.since} moved by "
+                       f"{np.round(drift.offset * 100, 1).tolist()} cm)")
         state.choice_reason = reason
         return self.succeed(f"candidate {choice} at {np.round(state.point, 3).tolist()}: {reason}")
 

@@ -1,0 +1,109 @@
+"""Tests of learning.drift: after an arm drift the old examples hold one vector away."""
+import numpy as np
+import pytest
+
+from learning import DeviceStore, Example
+from learning.drift import estimate_drift, offset_grid
+from learning.models import FeatureSpace, SkillModels
+
+CM = 0.01
+
+
+def _band(points, arm_drop=0.0):
+    """A switch lever's success band, 0.5–2.5 cm above the reference and 2 cm either side,
+    for an arm that lands ``arm_drop`` below where it is sent."""
+    z = points[:, 2] - arm_drop
+    return (z > 0.5 * CM) & (z < 2.5 * CM) & (np.abs(points[:, 1]) < 2 * CM)
+
+
+def _history(rng):
+    """Practice all over the plate, then ten runtime successes in the band's middle."""
+    practice = rng.uniform([-0.002, -0.04, -0.03], [0.002, 0.04, 0.05], (200, 3))
+    runtime = np.tile([0.0, 0.0, 1.5 * CM], (10, 1)) + rng.normal(0, 0.002, (10, 3))
+    geometry = np.vstack([practice, runtime])
+    labels = _band(geometry)
+    origins = np.r_[np.zeros(200, bool), np.ones(10, bool)]
+    return geometry, labels, origins
+
+
+# after a 2 cm drop: where the old centre failed, 1.5–2 cm higher worked
+AFTER = np.array([[0, 0, 1.5], [0, 0, 3.0], [0, 0, 2.8], [0, 0.5, 2.0], [0, 0, 3.5],
+                  [0, -0.5, 3.2]]) * CM
+
+
+def test_the_labels_after_an_arm_drift_give_its_vector_and_where_it_began():
+    """Four runtime labels after the arm dropped 2 cm: the examples before them moved 2 cm up
+    explain them all, and the drift began at the first of them."""
+    geometry, labels, runtime = _history(np.random.default_rng(0))
+    after = AFTER[:4]
+    drift = estimate_drift(np.vstack([geometry, after]),
+                           np.r_[labels, _band(after, 2 * CM)],
+                           np.r_[runtime, np.ones(len(after), bool)], length=0.006)
+    assert drift.found and drift.since == len(geometry)
+    assert drift.offset == pytest.approx([0.0, 0.0, 2 * CM], abs=0.5 * CM)
+    assert drift.gain >= 2
+
+
+def test_a_single_miss_failures_alone_or_noisy_labels_are_no_drift():
+    """One new failure is not yet a drift; nor are failures alone where the old examples say
+    success (a device that broke, pushes a safe zone cut) — they say where the skill fails,
+    not by how much the arm moved; nor are runtime labels scattered around the band's middle
+    by the localization's few millimetres, whatever they say."""
+    rng = np.random.default_rng(1)
+    geometry, labels, runtime = _history(rng)
+    one = estimate_drift(np.vstack([geometry, AFTER[:1]]), np.r_[labels, False],
+                         np.r_[runtime, True], length=0.006)
+    assert not one.found and one.since == len(geometry) + 1
+    misses = np.array([[0, 0, 1.5], [0, 0.5, 2.0], [0, -0.5, 1.0]]) * CM
+    broke = estimate_drift(np.vstack([geometry, misses]), np.r_[labels, False, False, False],
+                           np.r_[runtime, True, True, True], length=0.006)
+    assert not broke.found
+    noisy = np.tile([0.0, 0.0, 1.5 * CM], (16, 1)) + rng.normal(0, 0.006, (16, 3))
+    calm = estimate_drift(np.vstack([geometry, noisy]), np.r_[labels, _band(noisy)],
+                          np.r_[runtime, np.ones(16, bool)], length=0.006)
+    assert not calm.found
+
+
+def test_radius_zero_or_no_runtime_labels_find_nothing():
+    geometry, labels, runtime = _history(np.random.default_rng(2))
+    full = (np.vstack([geometry, AFTER]), np.r_[labels, _band(AFTER, 2 * CM)],
+            np.r_[runtime, np.ones(len(AFTER), bool)])
+    assert not estimate_drift(*full, length=0.006, radius=0.0).found
+    assert not estimate_drift(full[0], full[1], np.zeros(len(full[1]), bool),
+                              length=0.006).found
+
+
+def test_offset_grid_starts_at_zero_and_stays_within_its_radius():
+    grid = offset_grid(0.03, 0.005)
+    assert np.all(grid[0] == 0.0)
+    assert np.linalg.norm(grid, axis=1).max() <= 0.03 + 1e-12
+    assert any(np.allclose(g, [0, 0, 0.02]) for g in grid)
+
+
+def test_skill_models_fit_the_old_examples_moved_by_the_drift(tmp_path):
+    """SkillModels with drift_radius: after the drift's first labels, the classifier predicts
+    success 2 cm above the old band (where the arm now must go), failure in its middle, and
+    the success centre moves up with it; without it the old examples still say success in the
+    old band and failure above it."""
+    rng = np.random.default_rng(5)
+    geometry, labels, runtime = _history(rng)
+    ref = np.array([0.6, 0.0, 1.0])
+    with DeviceStore.open(tmp_path / "s.db") as store:
+        for g, label, rt in zip(np.vstack([geometry, AFTER[:4]]),
+                                np.r_[labels, _band(AFTER[:4], 2 * CM)],
+                                np.r_[runtime, np.ones(4, bool)]):
+            store.append("sw", "up", Example(np.zeros(4), bool(label), ref + g,
+                                             origin="runtime" if rt else "practice",
+                                             reference=ref))
+        space = FeatureSpace("geometry", 0.006)
+        high = space.transform(None, np.array([[0.0, -1 * CM, 3.5 * CM]]), None)
+        old = space.transform(None, np.array([[0.0, 0.0, 1.0 * CM]]), None)
+        drifting = SkillModels(store, space, supersede_radius=0.015, drift_radius=0.03)
+        fixed = SkillModels(store, space, supersede_radius=0.015, drift_radius=0.0)
+        assert drifting.get("sw", "up").decision_function(high)[0] > 0
+        assert fixed.get("sw", "up").decision_function(high)[0] < 0
+        assert drifting.get("sw", "up").decision_function(old)[0] < 0
+        assert fixed.get("sw", "up").decision_function(old)[0] > 0
+        assert 1 * CM <= drifting.drifts[("sw", "up")].offset[2] <= 2.5 * CM     # up, ~ the drop
+        assert drifting.success_offset("sw", "up")[2] > \
+            fixed.success_offset("sw", "up")[2] + 1 * CM
