@@ -1,0 +1,36 @@
+"""benchmarks.bench_lifelong's bookkeeping: the trained copy and the table (the draws themselves
+are a benchmark, not a test)."""
+import sqlite3
+
+import numpy as np
+
+from benchmarks.bench_lifelong import _trained_copy, to_markdown
+from learning import DeviceStore, Example
+
+
+def test_the_trained_copy_drops_the_trial_examples_and_leaves_the_store(tmp_path):
+    source = tmp_path / "eval" / "home__dev.sqlite"
+    source.parent.mkdir()
+    with DeviceStore.open(source) as store:
+        for tag in ("", "", "trial:dev:up:1000"):
+            store.append("dev", "up", Example(np.zeros(4), True, np.zeros(3), tag=tag))
+    copy_dir = tmp_path / "copy"
+    copy_dir.mkdir()
+    copy = _trained_copy(source, copy_dir)
+    count = lambda p: sqlite3.connect(p).execute("SELECT COUNT(*) FROM examples").fetchone()[0]
+    assert (count(source), count(copy)) == (3, 2)
+
+
+def test_the_table_counts_devices_back_within_ten_per_seed_and_condition():
+    rows = [{"device": "h/a", "seed": 0, "condition": "default", "first": [True] * 20,
+             "recovered": 0},
+            {"device": "h/b", "seed": 0, "condition": "default", "first": [False] * 20,
+             "recovered": None},
+            {"device": "h/a", "seed": 0, "condition": "x=1", "first": [True] * 20,
+             "recovered": 3},
+            {"device": "h/b", "seed": 0, "condition": "x=1", "first": [True] * 20,
+             "recovered": 11}]
+    page = to_markdown(rows)
+    assert "| default | 0 | 1 of 2 | 0, – | 20/40 |" in page
+    assert "| x=1 | 0 | 1 of 2 | 3, 11 | 40/40 |" in page
+    assert "| x=1 | all | 1 of 2 | median 7 | 40/40 |" in page
