@@ -123,6 +123,14 @@ class ExampleQueries:
                               "AND label = 0 AND status = 'ok' AND id > ?",
                               (device, skill, since))[0][0])
 
+    def failures_in_a_row(self, device: str, skill: str) -> int:
+        """Failures of ``skill`` on ``device`` (of any status) since its newest success: two
+        counts in SQL, however long the store has grown."""
+        (since,) = self._read("SELECT coalesce(max(id), 0) FROM examples WHERE device = ? AND "
+                              "skill = ? AND label = 1", (device, skill))[0]
+        return int(self._read("SELECT count(*) FROM examples WHERE device = ? AND skill = ? "
+                              "AND id > ?", (device, skill, since))[0][0])
+
     def mark_wrong_state(self, device: str, skill: str, *, after_id: int,
                          before_id: int | None = None) -> int:
         """Mark the usable failures of (device, skill) with ``after_id < id < before_id`` (no

@@ -98,3 +98,18 @@ def test_runs_keep_their_tree_and_duration(tmp_path):
                                 duration=3.5))
         (run,) = store.runs(device="d")
         assert (run.tree, run.duration, run.tries, run.reason) == ("evening.yaml", 3.5, 2, "lit")
+
+
+def test_failures_in_a_row_counts_every_failure_since_the_skills_newest_success(tmp_path):
+    """failures_in_a_row: failures of any status after the skill's newest success; another
+    skill's success does not end the run."""
+    import numpy as np
+    from learning import DeviceStore, Example
+    with DeviceStore.open(tmp_path / "s.db") as store:
+        assert store.failures_in_a_row("d", "up") == 0
+        for label in (False, True, False, False):
+            store.append("d", "up", Example(np.zeros(2), label, np.zeros(3)))
+        store.append("d", "down", Example(np.zeros(2), True, np.zeros(3)))
+        store.append("d", "up", Example(np.zeros(2), False, np.zeros(3)))
+        store.mark_wrong_state("d", "up", after_id=0)
+        assert store.failures_in_a_row("d", "up") == 3

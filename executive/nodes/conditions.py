@@ -97,8 +97,7 @@ class FailingInARow(ExecutiveNode):
 
     def step(self) -> Status:
         device, skill = self.config["device"], self.config["skill"]
-        labels = [e.label for e in self.store.examples(device, skill)]
-        streak = next((i for i, label in enumerate(reversed(labels)) if label), len(labels))
+        streak = self.store.failures_in_a_row(device, skill)
         if streak and streak % self.config["every"] == 0:
             return self.succeed(f"{streak} failures of '{skill}' in a row")
         return self.fail(f"{streak} failure(s) of '{skill}' in a row")
