@@ -58,7 +58,8 @@ def offset_grid(radius: float, step: float) -> np.ndarray:
 def estimate_drift(geometry: np.ndarray, labels: np.ndarray, runtime: np.ndarray, *,
                    length: float, radius: float = 0.03, step: float = 0.005,
                    recent: int = 24, min_gain: float = 2.0, min_share: float = 0.75,
-                   min_offset: float = 0.01, most_unmoved: float = 0.5) -> Drift:
+                   min_offset: float = 0.01, most_unmoved: float = 0.5,
+                   reference: int = 400) -> Drift:
     """The drift that the newest runtime labels show, if any.
 
     ``geometry`` (n, 3) are the examples' places relative to the device (time order),
@@ -69,7 +70,8 @@ def estimate_drift(geometry: np.ndarray, labels: np.ndarray, runtime: np.ndarray
     runtime labels from its change point on than zero does, and ``min_share`` of them, where
     the unmoved examples explain at most ``most_unmoved`` of them (counting, each time, the
     labels that the unmoved examples speak clearly about), and they hold a success that the
-    unmoved examples did not clearly expect.
+    unmoved examples did not clearly expect. The votes read the ``reference`` examples before
+    the oldest change point at most, so a store grown for years costs no more.
     """
     geometry = np.asarray(geometry, float).reshape(-1, 3)
     labels = np.asarray(labels).reshape(-1).astype(bool)
@@ -79,6 +81,13 @@ def estimate_drift(geometry: np.ndarray, labels: np.ndarray, runtime: np.ndarray
     scored = np.flatnonzero(runtime)[-recent:]
     if radius <= 0 or len(scored) < 2 or n - len(scored) < 2:
         return none
+    start = max(0, int(scored[0]) - reference)
+    if start:
+        found = estimate_drift(geometry[start:], labels[start:], runtime[start:], length=length,
+                               radius=radius, step=step, recent=recent, min_gain=min_gain,
+                               min_share=min_share, min_offset=min_offset,
+                               most_unmoved=most_unmoved, reference=reference)
+        return Drift(found.since + start, found.offset, found.gain) if found.found else none
     # [c, r]: runtime label r (from change point c on) as the examples before c vote on it;
     # only labels that the examples speak clearly about where they are count
     zero, seen = (a[0] for a in _matches(geometry, labels, scored, np.zeros((1, 3)), length))

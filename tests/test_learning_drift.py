@@ -107,3 +107,18 @@ def test_skill_models_fit_the_old_examples_moved_by_the_drift(tmp_path):
         assert 1 * CM <= drifting.drifts[("sw", "up")].offset[2] <= 2.5 * CM     # up, ~ the drop
         assert drifting.success_offset("sw", "up")[2] > \
             fixed.success_offset("sw", "up")[2] + 1 * CM
+
+
+def test_a_long_history_is_read_only_as_far_back_as_the_reference():
+    """Years of examples before the drift: the vote reads the newest ``reference`` of them, and
+    the drift and where it began come out the same, counted in the whole history."""
+    rng = np.random.default_rng(0)
+    geometry, labels, runtime = _history(rng)
+    old = rng.uniform([-0.002, -0.04, -0.03], [0.002, 0.04, 0.05], (2000, 3))
+    after = AFTER[:4]
+    g = np.vstack([old, geometry, after])
+    y = np.r_[_band(old), labels, _band(after, 2 * CM)]
+    rt = np.r_[np.zeros(2000, bool), runtime, np.ones(len(after), bool)]
+    drift = estimate_drift(g, y, rt, length=0.006, reference=300)
+    assert drift.found and drift.since == 2000 + len(geometry)
+    assert drift.offset[2] == pytest.approx(2 * CM, abs=0.5 * CM)
