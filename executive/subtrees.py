@@ -2,7 +2,8 @@
 
 Every builder takes the validated parameters and a :class:`BuildEnv` (the home and the skill
 registry, to resolve a device's skill pair) and returns a plain py_trees subtree built from the
-leaf nodes, so ``show`` draws the whole algorithm and a trace names every step.
+leaf nodes, so ``show`` draws the whole algorithm and a trace names every step. The retry and
+belief-check builders live in :mod:`executive.retrying` and are importable from here too.
 """
 from __future__ import annotations
 
@@ -17,17 +18,18 @@ from py_trees.decorators import FailureIsSuccess, Inverter, Repeat, Retry
 from executive.nodes import (Act, AllPosesConverged, AlreadyDone, Applicable, ChoosePracticePose,
                              Converged, Labelled, MarkPoseConverged, NavToDevice, NavToPose, Perceive,
                              Practising, Record, RegisterDevice, SelectPoint, Verify)
-from executive.nodes.conditions import (FailingInARow, MovedTheDevice, RefusedInARow,
-                                        ResolveBelief, StoppedBySafety, WithinLabels,
-                                        WrongStateSuspected)
+from executive.nodes.conditions import FailingInARow, RefusedInARow, WithinLabels
 from executive.nodes.runlog import LogRun
+from executive.retrying import (BELIEF_CHECK_TRIES, BELIEF_STREAK, attempt, check_belief,
+                                complement_check, retry_after_failure, retry_with_belief_check)
 from executive.nodes.select import LEARNING_STRATEGIES, STRATEGIES
 from homeskills.errors import ConfigError
 from skills.params import REQUIRED, Param, did_you_mean
 
 __all__ = ["BuildEnv", "Subtree", "SUBTREES", "attempt", "retry_after_failure",
-           "complement_check", "check_belief", "retry_with_belief_check", "complementary_swap",
-           "label_loop", "practice_visit", "training", "tour", "operate"]
+           "complement_check", "check_belief", "retry_with_belief_check", "BELIEF_STREAK",
+           "BELIEF_CHECK_TRIES", "complementary_swap", "label_loop", "practice_visit", "training",
+           "tour", "operate"]
 
 
 @dataclass
@@ -54,128 +56,6 @@ class BuildEnv:
 
 def _ok(name: str) -> py_trees.behaviour.Behaviour:
     return py_trees.behaviours.Success(name=name)
-
-
-def attempt(device: str, skill: str, strategy: str, origin: str = "",
-            when_converged: str = "fail", params: dict | None = None) -> Seq:
-    """select → act → record → verify: one labelled execution (``params``: the skill's)."""
-    return Seq(f"attempt {skill}", memory=True, children=[
-        SelectPoint(device=device, skill=skill, strategy=strategy, when_converged=when_converged),
-        Act(device=device, skill=skill, params=dict(params or {})),
-        Record(device=device, skill=skill, origin=origin),
-        Verify(device=device, skill=skill)])
-
-
-def retry_after_failure(device: str, skill: str, tries: int, strategy: str = "mode",
-                        origin: str = "", when_converged: str = "closest",
-                        params: dict | None = None, repark: bool = False,
-                        env: BuildEnv | None = None) -> Retry:
-    """Act; on failure the negative is recorded and the classifier refit, and the next point is
-    chosen from the same capture — up to ``tries`` executions. SUCCESS on the first success.
-
-    With ``repark``, a try that the safety limits refused or cut (the safe zone and the reach
-    are placed by where the base believes it stands) makes the robot drive to the device again
-    and capture afresh before the next try, when the settings' ``repark_when_stopped`` is on:
-    the base stops with another error. With ``env``, a try that failed but moved the device (a
-    push that stayed in contact for centimetres) is followed, when the settings'
-    ``look_again_when_moved`` is on, by :func:`complement_check` — the complement once, from a
-    fresh capture: did the push shut the drawer after all? — and by a fresh capture for the next
-    try whatever the check found: the same capture shows the device where it no longer is."""
-    one = attempt(device, skill, strategy, origin, when_converged, params)
-    if not repark and env is None:
-        return Retry(f"retry {skill} (≤{tries} tries)", one, num_failures=tries)
-
-    def drive_again():   # before any capture: a new one forgets the try's outcome
-        return FailureIsSuccess("drive again, if the safety limits stopped it", Seq(
-            "from a new stop", memory=True, children=[
-                StoppedBySafety(device=device, skill=skill), NavToDevice(device=device)]))
-
-    def fresh_look():
-        # a push the guard cut may have left the drawer nearly shut, where the close's prior
-        # finds nothing: an ordinary failure, and the next tries use the earlier capture
-        # (taken from the earlier stop, showing the device where it was; the zone still
-        # guards every motion)
-        return Perceive(device=device, skill=skill, purpose="runtime", if_unseen="failure")
-
-    ways = []
-    if env is not None:
-        ways.append(Seq("if the try moved the device: where is it now?", memory=True, children=[
-            MovedTheDevice(device=device, skill=skill),
-            *([drive_again()] if repark else []),
-            FailureIsSuccess("looked", Selector(
-                "the complement once, else a fresh look", memory=True, children=[
-                    Seq("the complement once", memory=True,
-                        children=complement_check(env, device, skill, origin=origin,
-                                                  if_unseen="failure")),
-                    fresh_look()]))]))
-    if repark:
-        ways.append(Seq("from a new stop, if the safety limits stopped it", memory=True,
-                        children=[StoppedBySafety(device=device, skill=skill),
-                                  NavToDevice(device=device), fresh_look()]))
-    one = Selector(f"{skill}, else see why", memory=True, children=[
-        one, Seq("after the failed try", memory=True, children=[
-            FailureIsSuccess("seen why", Selector("why?", memory=True, children=ways)),
-            Failure(name="tried again next")])])
-    return Retry(f"retry {skill} (≤{tries} tries)", one, num_failures=tries)
-
-
-BELIEF_STREAK = (3, 6)
-"""Failures in a row of a skill that has succeeded before after which practice checks whether
-the device is in the state the robot believes: at least 3, at most 6 — as many as the skill's
-own success rate makes unlikely (executive.nodes.conditions.suspicious_streak)."""
-BELIEF_CHECK_TRIES = 1
-"""Executions of the complement (at its best point) in one such check."""
-
-
-def complement_check(env: BuildEnv, device: str, skill: str, purpose: str = "runtime",
-                     origin: str = "", if_unseen: str = "fault"
-                     ) -> list[py_trees.behaviour.Behaviour]:
-    """The nodes that find out, after ``skill`` failed, whether the device is already where
-    ``skill`` leads: the complement once at its best point from a fresh capture. It succeeded:
-    the failures of ``skill`` since its last success are marked wrong_state (kept, never
-    trained on), the belief is the complement's success, ``skill`` gets a fresh capture —
-    SUCCESS. Otherwise FAILURE, with the check's own failures marked wrong_state; a capture
-    that does not show the device where the complement would find it (a drawer believed open:
-    no shut front where the open's prior looks) is such a FAILURE too, not a fault.
-    ``if_unseen``: what the last capture (for ``skill``) does when it cannot see the device."""
-    comp = env.complement(device, skill)
-    return [
-        Perceive(device=device, skill=comp, purpose="runtime", if_unseen="failure"),
-        FailureIsSuccess(f"{comp} tried", Retry(
-            f"try {comp} (≤{BELIEF_CHECK_TRIES})", attempt(device, comp, "mode", origin),
-            num_failures=BELIEF_CHECK_TRIES)),
-        ResolveBelief(device=device, skill=skill),
-        Perceive(device=device, skill=skill, purpose=purpose, if_unseen=if_unseen)]
-
-
-def check_belief(env: BuildEnv, device: str, skill: str,
-                 streak: tuple[int, int] = BELIEF_STREAK, purpose: str = "runtime",
-                 origin: str = "", before_success: bool = False) -> Seq:
-    """After ``skill`` failed: is the device already where ``skill`` leads (a person flipped the
-    switch, a crash rolled the home back)? When the failure streak suggests so,
-    :func:`complement_check`: SUCCESS when the device was in the other state (``skill`` has a
-    fresh capture), FAILURE otherwise."""
-    return Seq(f"check the belief about {device}", memory=True, children=[
-        WrongStateSuspected(device=device, skill=skill, streak=streak[0], most=streak[1],
-                            before_success=before_success),
-        *complement_check(env, device, skill, purpose=purpose, origin=origin)])
-
-
-def retry_with_belief_check(env: BuildEnv, device: str, skill: str, tries: int,
-                            strategy: str = "mode", origin: str = "", purpose: str = "runtime",
-                            params: dict | None = None, repark: bool = False,
-                            check_when_moved: bool = False) -> Selector:
-    """:func:`retry_after_failure`; when every try failed, :func:`check_belief` and, if the
-    device was in the other state, ``tries`` more from a fresh capture. ``repark`` and
-    ``check_when_moved`` (the complement once after a try that moved the device) as there."""
-    moved = env if check_when_moved else None
-    return Selector(f"{skill}, else check the belief", memory=True, children=[
-        retry_after_failure(device, skill, tries, strategy, origin, params=params,
-                            repark=repark, env=moved),
-        Seq(f"belief corrected: {skill} again", memory=True, children=[
-            check_belief(env, device, skill, streak=(1, 1), purpose=purpose, origin=origin),
-            retry_after_failure(device, skill, tries, strategy, origin, params=params,
-                                repark=repark, env=moved)])])
 
 
 def complementary_swap(env: BuildEnv, device: str, skill: str, tries: int = 10,
