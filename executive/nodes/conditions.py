@@ -125,7 +125,30 @@ class RefusedInARow(ExecutiveNode):
         return self.fail(f"{refused} target(s) on '{device}' refused in a row")
 
 
-class StoppedBySafety(ExecutiveNode):
+class _LastTryFailed(ExecutiveNode):
+    """SUCCESS when the skill's last try failed in the way ``_which`` names and the setting
+    ``_setting`` is on; FAILURE otherwise."""
+
+    _setting: str
+    _said: tuple[str, str]          # (what a match says, before the reason; what a miss says)
+    parameters = (
+        Param("device", str, REQUIRED, "device name"),
+        Param("skill", str, REQUIRED, "skill whose last outcome is read"),
+    )
+
+    def _which(self, outcome) -> bool:
+        raise NotImplementedError
+
+    def step(self) -> Status:
+        if not getattr(self.handles["settings"], self._setting):
+            return self.fail(f"{self._setting} is off")
+        outcome = self.context.state(self.config["device"], self.config["skill"]).outcome
+        if outcome is not None and not outcome.success and self._which(outcome):
+            return self.succeed(f"{self._said[0]}: {outcome.reason}")
+        return self.fail(self._said[1])
+
+
+class StoppedBySafety(_LastTryFailed):
     """SUCCESS when the skill's last try was refused before any motion (outside the device's
     safe zone, out of reach) or cut by the zone's guard — limits placed by where the base
     believes it stands, which another stop places differently — and the settings'
@@ -133,39 +156,25 @@ class StoppedBySafety(ExecutiveNode):
 
     kind = "stopped_by_safety"
     summary = "SUCCESS when the skill's last try was refused or cut by the safety limits."
-    parameters = (
-        Param("device", str, REQUIRED, "device name"),
-        Param("skill", str, REQUIRED, "skill whose last outcome is read"),
-    )
+    _setting = "repark_when_stopped"
+    _said = ("stopped by the safety limits", "the last try was not stopped by the safety limits")
 
-    def step(self) -> Status:
-        if not self.handles["settings"].repark_when_stopped:
-            return self.fail("repark_when_stopped is off")
-        outcome = self.context.state(self.config["device"], self.config["skill"]).outcome
-        if outcome is not None and not outcome.success and (outcome.refused or outcome.guarded):
-            return self.succeed(f"stopped by the safety limits: {outcome.reason}")
-        return self.fail("the last try was not stopped by the safety limits")
+    def _which(self, outcome) -> bool:
+        return outcome.refused or outcome.guarded
 
 
-class MovedTheDevice(ExecutiveNode):
+class MovedTheDevice(_LastTryFailed):
     """SUCCESS when the skill's last try failed but moved the device (``Outcome.moved``: a push
     that stayed in contact over centimetres, a pull that held) — it may now be where the skill
     leads, or between — and the settings' ``look_again_when_moved`` is on; FAILURE otherwise."""
 
     kind = "moved_the_device"
     summary = "SUCCESS when the skill's last try failed but moved the device."
-    parameters = (
-        Param("device", str, REQUIRED, "device name"),
-        Param("skill", str, REQUIRED, "skill whose last outcome is read"),
-    )
+    _setting = "look_again_when_moved"
+    _said = ("the failed try moved the device", "the last try did not move the device")
 
-    def step(self) -> Status:
-        if not self.handles["settings"].look_again_when_moved:
-            return self.fail("look_again_when_moved is off")
-        outcome = self.context.state(self.config["device"], self.config["skill"]).outcome
-        if outcome is not None and not outcome.success and outcome.moved:
-            return self.succeed(f"the failed try moved the device: {outcome.reason}")
-        return self.fail("the last try did not move the device")
+    def _which(self, outcome) -> bool:
+        return outcome.moved
 
 
 class WithinLabels(ExecutiveNode):
