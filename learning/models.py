@@ -106,6 +106,7 @@ class SkillModels:
         self.window = int(window)
         self.drift_radius = float(drift_radius)
         self.drifts: dict[tuple[str, str], Drift] = {}
+        self._drift_memo: dict[tuple[str, str], tuple[tuple, Drift]] = {}
         self._cache: dict[tuple[str, str, int], tuple[tuple, BalancedSVM | None]] = {}
 
     def get(self, device: str, skill: str) -> BalancedSVM | None:
@@ -143,7 +144,9 @@ class SkillModels:
         if drop:                    # that the classifier of k labels ago differs by them only
             raw = None if raw is None else raw[:-drop]
             geometry, y, origins = geometry[:-drop], y[:-drop], origins[:-drop]
-        drift = self._drift(device, skill, geometry, y, origins, record=not drop)
+        every = not drop and not self.window        # the examples success_offset reads
+        drift = self._drift(device, skill, geometry, y, origins, record=not drop,
+                            memo=every)
         geometry = _moved(geometry, drift)
         weights = supersede_weights(geometry, y, radius=self.supersede_radius,
                                     factor=self.supersede_factor,
@@ -210,7 +213,7 @@ class SkillModels:
         keep = np.all(np.isfinite(geometry), axis=1)
         geometry, y, origins = geometry[keep], y[keep], origins[keep]
         geometry = _moved(geometry, self._drift(device, skill, geometry, y, origins,
-                                                record=False))
+                                                record=False, memo=True))
         wins = y == 1
         if not wins.any():
             return np.zeros(3)
@@ -223,12 +226,22 @@ class SkillModels:
         return np.average(geometry[wins], axis=0, weights=weights)
 
     def _drift(self, device: str, skill: str, geometry: np.ndarray, y: np.ndarray,
-               origins: np.ndarray, *, record: bool) -> Drift:
-        """The arm drift the skill's newest runtime labels show (``drift_radius`` 0: none)."""
+               origins: np.ndarray, *, record: bool, memo: bool = False) -> Drift:
+        """The arm drift the skill's newest runtime labels show (``drift_radius`` 0: none).
+        ``memo``: these are all the skill's usable located examples — the estimate is kept
+        until the store's examples of the skill change (the fit and the search centre after
+        one label ask for the same one)."""
         if not (self.drift_radius > 0 and self.space.uses_geometry):
             return Drift(len(y), np.zeros(3))
-        drift = estimate_drift(geometry, y, origins == "runtime", length=self.space.length,
-                               radius=self.drift_radius)
+        key = self.store.state_key(device, skill) if memo else None
+        kept = self._drift_memo.get((device, skill))
+        if key is not None and kept is not None and kept[0] == key and kept[1].since <= len(y):
+            drift = kept[1]
+        else:
+            drift = estimate_drift(geometry, y, origins == "runtime", length=self.space.length,
+                                   radius=self.drift_radius)
+            if key is not None:
+                self._drift_memo[(device, skill)] = (key, drift)
         if record:
             self.drifts[(device, skill)] = drift
         return drift

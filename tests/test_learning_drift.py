@@ -109,6 +109,48 @@ def test_skill_models_fit_the_old_examples_moved_by_the_drift(tmp_path):
             fixed.success_offset("sw", "up")[2] + 1 * CM
 
 
+def test_the_fit_and_the_search_centre_share_one_drift_estimate_per_store_state(
+        tmp_path, monkeypatch):
+    """SkillModels: after a label, the classifier's fit and the success centre ask for the
+    drift of the same examples — it is estimated once, and again only after the next label
+    (the same offset as a fresh SkillModels finds)."""
+    import learning.models as models
+    rng = np.random.default_rng(5)
+    geometry, labels, runtime = _history(rng)
+    ref = np.array([0.6, 0.0, 1.0])
+    calls = []
+    real = models.estimate_drift
+
+    def counted(*args, **kwargs):
+        calls.append(len(args[1]))
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(models, "estimate_drift", counted)
+    with DeviceStore.open(tmp_path / "s.db") as store:
+        def add(g, label, rt):
+            store.append("sw", "up", Example(np.zeros(4), bool(label), ref + g,
+                                             origin="runtime" if rt else "practice",
+                                             reference=ref))
+        for g, label, rt in zip(np.vstack([geometry, AFTER[:3]]),
+                                np.r_[labels, _band(AFTER[:3], 2 * CM)],
+                                np.r_[runtime, np.ones(3, bool)]):
+            add(g, label, rt)
+        space = FeatureSpace("geometry", 0.006)
+        learner = SkillModels(store, space, supersede_radius=0.015, drift_radius=0.03)
+        learner.get("sw", "up")
+        learner.success_offset("sw", "up")
+        assert len(calls) == 1
+        add(AFTER[3], _band(AFTER[3:4], 2 * CM)[0], True)
+        learner.get("sw", "up")
+        centre = learner.success_offset("sw", "up")
+        assert len(calls) == 2 and calls[1] == calls[0] + 1
+        fresh = SkillModels(store, space, supersede_radius=0.015, drift_radius=0.03)
+        assert np.allclose(fresh.success_offset("sw", "up"), centre)
+        assert np.allclose(fresh.get("sw", "up").decision_function(
+            space.transform(None, AFTER, None)),
+            learner.get("sw", "up").decision_function(space.transform(None, AFTER, None)))
+
+
 def test_a_long_history_is_read_only_as_far_back_as_the_reference():
     """Years of examples before the drift: the vote reads the newest ``reference`` of them, and
     the drift and where it began come out the same, counted in the whole history."""
