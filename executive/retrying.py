@@ -2,9 +2,9 @@
 
 The execution half of the paper's algorithm as subtree builders (``executive.subtrees``
 composes them into ``operate``, the tour and practice): act, record and verify; after a failure
-drive again when the safety limits stopped the try, try the complement once when the try moved
-the device, and after every try failed check whether the device was already where the skill
-leads.
+drive again when the safety limits stopped the try or its capture did not locate the device,
+try the complement once when the try moved the device, and after every try failed check
+whether the device was already where the skill leads.
 """
 from __future__ import annotations
 
@@ -16,14 +16,15 @@ from py_trees.composites import Selector, Sequence as Seq
 from py_trees.decorators import FailureIsSuccess, Retry
 
 from executive.nodes import Act, NavToDevice, Perceive, Record, SelectPoint, Verify
-from executive.nodes.conditions import (MovedTheDevice, ResolveBelief, StoppedBySafety,
-                                        WrongStateSuspected)
+from executive.nodes.conditions import (MovedTheDevice, NewStopWhenMoved, NotLocated,
+                                        ResolveBelief, StoppedBySafety, WrongStateSuspected)
 
 if TYPE_CHECKING:
     from executive.subtrees import BuildEnv
 
 __all__ = ["attempt", "retry_after_failure", "complement_check", "check_belief",
-           "retry_with_belief_check", "BELIEF_STREAK", "BELIEF_CHECK_TRIES"]
+           "retry_with_belief_check", "BELIEF_STREAK", "BELIEF_CHECK_TRIES",
+           "MOVED_CHECK_STOPS"]
 
 
 def attempt(device: str, skill: str, strategy: str, origin: str = "",
@@ -46,19 +47,26 @@ def retry_after_failure(device: str, skill: str, tries: int, strategy: str = "mo
     With ``repark``, a try that the safety limits refused or cut (the safe zone and the reach
     are placed by where the base believes it stands) makes the robot drive to the device again
     and capture afresh before the next try, when the settings' ``repark_when_stopped`` is on:
-    the base stops with another error. With ``env``, a try that failed but moved the device (a
+    the base stops with another error — and so does a try that failed from a capture in which
+    the device was not located (``repark_when_unlocated``). With ``env``, a try that failed but moved the device (a
     push that stayed in contact for centimetres) is followed, when the settings'
     ``look_again_when_moved`` is on, by :func:`complement_check` — the complement once, from a
     fresh capture: did the push shut the drawer after all? — and by a fresh capture for the next
-    try whatever the check found: the same capture shows the device where it no longer is."""
+    try whatever the check found: the same capture shows the device where it no longer is.
+    With both, that look is taken from a new stop (``repark_when_moved``), and a complement the
+    safety limits refused is tried again from a new stop, up to ``MOVED_CHECK_STOPS`` stops in
+    all: the refusal says nothing about the device."""
     one = attempt(device, skill, strategy, origin, when_converged, params)
     if not repark and env is None:
         return Retry(f"retry {skill} (≤{tries} tries)", one, num_failures=tries)
 
     def drive_again():   # before any capture: a new one forgets the try's outcome
-        return FailureIsSuccess("drive again, if the safety limits stopped it", Seq(
-            "from a new stop", memory=True, children=[
-                StoppedBySafety(device=device, skill=skill), NavToDevice(device=device)]))
+        why = Selector("stopped, or it moved the device", memory=True, children=[
+            StoppedBySafety(device=device, skill=skill),
+            NewStopWhenMoved(device=device, skill=skill)])
+        return FailureIsSuccess("drive again, if the safety limits stopped it or it moved the "
+                                "device", Seq("from a new stop", memory=True,
+                                              children=[why, NavToDevice(device=device)]))
 
     def fresh_look():
         # a push the guard cut may have left the drawer nearly shut, where the close's prior
@@ -67,27 +75,48 @@ def retry_after_failure(device: str, skill: str, tries: int, strategy: str = "mo
         # guards every motion)
         return Perceive(device=device, skill=skill, purpose="runtime", if_unseen="failure")
 
+    def the_complement():
+        return complement_check(env, device, skill, origin=origin, if_unseen="failure")
+
+    def complement_from_a_new_stop(stop: int):
+        # the zone and the reach that refused the complement are placed by the pose belief
+        # too: a drawer the push shut has its handle where a badly placed zone may leave out
+        return Seq(f"the complement from a new stop ({stop} of {MOVED_CHECK_STOPS}), if the "
+                   "safety limits stopped it",
+                   memory=True, children=[
+                       StoppedBySafety(device=device, skill=env.complement(device, skill)),
+                       NavToDevice(device=device), *the_complement()])
+
     ways = []
     if env is not None:
+        more_stops = range(2, MOVED_CHECK_STOPS + 1) if repark else ()
         ways.append(Seq("if the try moved the device: where is it now?", memory=True, children=[
             MovedTheDevice(device=device, skill=skill),
             *([drive_again()] if repark else []),
             FailureIsSuccess("looked", Selector(
                 "the complement once, else a fresh look", memory=True, children=[
-                    Seq("the complement once", memory=True,
-                        children=complement_check(env, device, skill, origin=origin,
-                                                  if_unseen="failure")),
+                    Seq("the complement once", memory=True, children=the_complement()),
+                    *(complement_from_a_new_stop(k) for k in more_stops),
                     fresh_look()]))]))
     if repark:
         ways.append(Seq("from a new stop, if the safety limits stopped it", memory=True,
                         children=[StoppedBySafety(device=device, skill=skill),
                                   NavToDevice(device=device), fresh_look()]))
+        ways.append(Seq("from a new stop, if the capture did not locate the device",
+                        memory=True, children=[NotLocated(device=device, skill=skill),
+                                               NavToDevice(device=device), fresh_look()]))
     one = Selector(f"{skill}, else see why", memory=True, children=[
         one, Seq("after the failed try", memory=True, children=[
             FailureIsSuccess("seen why", Selector("why?", memory=True, children=ways)),
             Failure(name="tried again next")])])
     return Retry(f"retry {skill} (≤{tries} tries)", one, num_failures=tries)
 
+
+MOVED_CHECK_STOPS = 3
+"""Stops from which, after a try that moved the device, the complement is tried while the
+safety limits refuse it (with ``repark_when_stopped``): a push that shut a drawer but was cut
+by a zone the pose belief misplaced leaves the shut handle outside that zone too, and the
+close's own look then finds no open front — every later try would push air."""
 
 BELIEF_STREAK = (3, 6)
 """Failures in a row of a skill that has succeeded before after which practice checks whether

@@ -54,7 +54,11 @@ class Settings:
     pose belief; another stop places them differently); ``look_again_when_moved`` (False), after
     an execution try that failed but moved the device (a push that stayed in contact over
     centimetres), tries the complement once from a fresh capture to learn which state the device
-    is in, and captures afresh for the next try; ``zone_follows_device`` (False) moves
+    is in, and captures afresh for the next try — from a new stop with ``repark_when_moved``
+    (False); ``repark_when_unlocated`` (False) drives to
+    the device again and captures afresh after an execution try that failed from a capture in
+    which the device's landmark was not found (its candidates lay where the pose belief alone
+    put the device); ``zone_follows_device`` (False) moves
     the device's safe zone with the base's localization error as the device shows it: where this
     capture's located reference lies (through the pose belief, in the map) minus where all
     captures of the skill put it on average (the errors of many drives average out), ignored
@@ -130,6 +134,8 @@ class Settings:
     zone_follows_device: bool = False
     repark_when_stopped: bool = True
     look_again_when_moved: bool = True
+    repark_when_moved: bool = True
+    repark_when_unlocated: bool = True
     candidates_in_zone: bool = False
     centre_on_successes: bool = True
     explore_spacing: float = 0.015

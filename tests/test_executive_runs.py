@@ -196,3 +196,158 @@ def test_a_try_that_moved_the_device_is_followed_by_its_complement_once(tmp_path
             assert len({e.frame_id for e in runtime}) == 1
     finally:
         handles["store"].close()
+
+
+@pytest.mark.parametrize("repark", [True, False])
+def test_a_refused_complement_after_a_moved_try_is_tried_again_from_a_new_stop(tmp_path, repark):
+    """operate: after a try that moved the device, the complement the safety limits refused
+    (a zone the pose belief misplaced leaves the handle of the drawer the push shut outside
+    it) is tried again from a new stop; it succeeds there, so the skill's failure is marked
+    wrong_state and its second try succeeds. With ``repark_when_stopped`` off the refusal
+    ends the check: the belief stays unchecked and the skill tries again from its fresh look."""
+    import dataclasses
+    from executive.tracing import Tracer
+    from skills.api import Outcome
+    on, off = scripted_pair(lambda p: p[2] > 1.0)
+    runs = {"on": 0, "off": 0}
+
+    class MovesOnce(on):
+        def run(self, robot, point):
+            runs["on"] += 1
+            outcome = yield from super().run(robot, point)
+            if runs["on"] == 1:
+                return Outcome(False, point, "scripted: moved it, then lost contact", moved=True)
+            return outcome
+
+    class RefusedOnce(off):
+        def run(self, robot, point):
+            runs["off"] += 1
+            outcome = yield from super().run(robot, point)
+            if runs["off"] == 1:
+                return Outcome(False, None, "scripted: outside the safe zone", refused=True)
+            return outcome
+
+    handles = stand_in_handles(tmp_path / "s.db", seed=2, skills=(MovesOnce, RefusedOnce))
+    try:
+        env = BuildEnv(handles["home"], handles["registry"])
+        run_tree(tour(env, DEVICE), context=Context(origin="tour"), **handles)
+        runs.update(on=0, off=0)
+        handles["settings"] = dataclasses.replace(handles["settings"], repark_when_moved=False,
+                                                  repark_when_stopped=repark)
+        tracer = Tracer()
+        context = Context(origin="runtime")
+        result = run_tree(operate(env, DEVICE, ON, tries=3, skip_if_done=False),
+                          context=context, tracer=tracer, **handles)
+        assert result.status.name == "SUCCESS" and not result.fault
+        finished = [e["node"].rsplit("/", 1)[-1] for e in tracer.events
+                    if e["status"] == "SUCCESS"]
+        navigations = sum(n.startswith("nav_to_device") for n in finished)
+        runtime = handles["store"].examples(DEVICE, ON, origin="runtime")
+        if repark:
+            assert runs == {"on": 2, "off": 2} and navigations == 2
+            assert runtime[0].status == "wrong_state" and runtime[-1].label
+        else:
+            assert runs["off"] == 1 and navigations == 1
+            assert runtime[0].status == "ok" and not runtime[0].label
+    finally:
+        handles["store"].close()
+
+
+@pytest.mark.parametrize("repark", [True, False])
+def test_the_look_after_a_moved_try_is_taken_from_a_new_stop(tmp_path, repark):
+    """operate: after a try that failed but moved the device, the robot drives to the device
+    again before the complement's look (``repark_when_moved``); with the setting off it looks
+    from where it stands. Either way the complement succeeds and the skill's second try too."""
+    import dataclasses
+    from executive.tracing import Tracer
+    from skills.api import Outcome
+    on, off = scripted_pair(lambda p: p[2] > 1.0)
+    runs = []
+
+    class MovesOnce(on):
+        def run(self, robot, point):
+            runs.append(point)
+            outcome = yield from super().run(robot, point)
+            if len(runs) == 1:
+                return Outcome(False, point, "scripted: moved it, then lost contact", moved=True)
+            return outcome
+
+    handles = stand_in_handles(tmp_path / "s.db", seed=2, skills=(MovesOnce, off))
+    try:
+        env = BuildEnv(handles["home"], handles["registry"])
+        run_tree(tour(env, DEVICE), context=Context(origin="tour"), **handles)
+        runs.clear()
+        handles["settings"] = dataclasses.replace(handles["settings"], repark_when_moved=repark)
+        tracer = Tracer()
+        context = Context(origin="runtime")
+        result = run_tree(operate(env, DEVICE, ON, tries=3, skip_if_done=False),
+                          context=context, tracer=tracer, **handles)
+        assert result.status.name == "SUCCESS" and not result.fault
+        order = [e["node"].rsplit("/", 1)[-1].split("(")[0] for e in tracer.events
+                 if e["status"] == "SUCCESS" and e["node"].rsplit("/", 1)[-1].startswith(
+                     ("nav_to_device", "new_stop_when_moved", "act("))]
+        assert [e["skill"] for e in context.log][:3] == [ON, OFF, ON]
+        if repark:
+            assert order[:5] == ["nav_to_device", "act", "new_stop_when_moved",
+                                 "nav_to_device", "act"]
+        else:
+            assert order[:3] == ["nav_to_device", "act", "act"]
+            assert order.count("nav_to_device") == 1
+    finally:
+        handles["store"].close()
+
+
+@pytest.mark.parametrize("repark", [True, False])
+def test_a_failed_try_from_a_capture_that_did_not_locate_the_device_drives_again(
+        tmp_path, monkeypatch, repark):
+    """operate: a try that failed from a capture in which the device's landmark was not found
+    (the candidates lay where the pose belief alone put the device) makes the robot drive to
+    the device again and capture afresh before the next try; with ``repark_when_unlocated``
+    off the next try comes from the same capture."""
+    import dataclasses
+    import executive.looking as looking
+    from executive.tracing import Tracer
+    from skills.api import Outcome
+    on, off = scripted_pair(lambda p: p[2] > 1.0)
+    runs = []
+
+    class MissesOnce(on):
+        def run(self, robot, point):
+            runs.append(point)
+            outcome = yield from super().run(robot, point)
+            if len(runs) == 1:
+                return Outcome(False, None, "scripted: missed")
+            return outcome
+
+    handles = stand_in_handles(tmp_path / "s.db", seed=2, skills=(MissesOnce, off))
+    try:
+        env = BuildEnv(handles["home"], handles["registry"])
+        run_tree(tour(env, DEVICE), context=Context(origin="tour"), **handles)
+        runs.clear()
+        located, scores = looking._locate, []
+
+        def first_look_unlocated(*args, **kwargs):
+            reference, score, shift = located(*args, **kwargs)
+            scores.append(score)
+            return (reference, None, shift) if len(scores) == 1 else (reference, score, shift)
+
+        monkeypatch.setattr(looking, "_locate", first_look_unlocated)
+        handles["settings"] = dataclasses.replace(handles["settings"],
+                                                  repark_when_unlocated=repark)
+        tracer = Tracer()
+        result = run_tree(operate(env, DEVICE, ON, tries=3, skip_if_done=False),
+                          context=Context(origin="runtime"), tracer=tracer, **handles)
+        assert result.status.name == "SUCCESS" and not result.fault
+        assert scores[0] is not None      # the landmark was there: only this test hid it
+        finished = [e["node"].rsplit("/", 1)[-1] for e in tracer.events
+                    if e["status"] == "SUCCESS"]
+        navigations = sum(n.startswith("nav_to_device") for n in finished)
+        not_located = sum(n.startswith("not_located") for n in finished)
+        frames = [e.frame_id for e in handles["store"].examples(DEVICE, ON, origin="runtime")]
+        assert len(runs) == 2 and len(frames) == 2
+        if repark:
+            assert (navigations, not_located) == (2, 1) and frames[0] != frames[1]
+        else:
+            assert (navigations, not_located) == (1, 0) and frames[0] == frames[1]
+    finally:
+        handles["store"].close()

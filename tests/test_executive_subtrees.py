@@ -189,6 +189,7 @@ def test_retry_after_failure_records_and_reselects_from_the_same_capture(session
                                   "select_point", "act", "record", "verify",
                                   "moved_the_device",       # an ordinary miss: no check
                                   "stopped_by_safety",      # nor a new stop
+                                  "not_located",            # the capture found the device
                                   "select_point", "act", "record", "verify"]
     assert session["store"].discard("t1") == 2
 

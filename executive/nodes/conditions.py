@@ -11,7 +11,7 @@ from skills.params import REQUIRED, Param
 
 __all__ = ["Converged", "Labelled", "Applicable", "AllPosesConverged", "WrongStateSuspected",
            "ResolveBelief", "FailingInARow", "RefusedInARow", "StoppedBySafety", "MovedTheDevice",
-           "WithinLabels",
+           "NewStopWhenMoved", "NotLocated", "WithinLabels",
            "last_success", "suspicious_streak"]
 
 
@@ -136,14 +136,16 @@ class _LastTryFailed(ExecutiveNode):
         Param("skill", str, REQUIRED, "skill whose last outcome is read"),
     )
 
-    def _which(self, outcome) -> bool:
+    def _which(self, state) -> bool:
+        """Whether the failed try (``state.outcome``, from ``state.capture``) is of this kind."""
         raise NotImplementedError
 
     def step(self) -> Status:
         if not getattr(self.handles["settings"], self._setting):
             return self.fail(f"{self._setting} is off")
-        outcome = self.context.state(self.config["device"], self.config["skill"]).outcome
-        if outcome is not None and not outcome.success and self._which(outcome):
+        state = self.context.state(self.config["device"], self.config["skill"])
+        outcome = state.outcome
+        if outcome is not None and not outcome.success and self._which(state):
             return self.succeed(f"{self._said[0]}: {outcome.reason}")
         return self.fail(self._said[1])
 
@@ -159,8 +161,8 @@ class StoppedBySafety(_LastTryFailed):
     _setting = "repark_when_stopped"
     _said = ("stopped by the safety limits", "the last try was not stopped by the safety limits")
 
-    def _which(self, outcome) -> bool:
-        return outcome.refused or outcome.guarded
+    def _which(self, state) -> bool:
+        return state.outcome.refused or state.outcome.guarded
 
 
 class MovedTheDevice(_LastTryFailed):
@@ -173,8 +175,36 @@ class MovedTheDevice(_LastTryFailed):
     _setting = "look_again_when_moved"
     _said = ("the failed try moved the device", "the last try did not move the device")
 
-    def _which(self, outcome) -> bool:
-        return outcome.moved
+    def _which(self, state) -> bool:
+        return state.outcome.moved
+
+
+class NewStopWhenMoved(MovedTheDevice):
+    """SUCCESS when the skill's last try failed but moved the device and the settings'
+    ``repark_when_moved`` is on: the look that must follow is taken from a new stop — a push
+    that moved a drawer and still failed was, every time it was traced, one from a stop the
+    safe zone or the arm's reach placed badly (``executive.retrying``); FAILURE otherwise."""
+
+    kind = "new_stop_when_moved"
+    summary = "SUCCESS when the skill's last try moved the device and a new stop should follow."
+    _setting = "repark_when_moved"
+
+
+class NotLocated(_LastTryFailed):
+    """SUCCESS when the skill's last try failed, acting from a capture in which the device's
+    landmark was not found — the candidates lay where the pose belief alone put the device,
+    which a badly stopped base (a heading off by 10°: 10 cm at the device) misplaces — and the
+    settings' ``repark_when_unlocated`` is on; FAILURE otherwise."""
+
+    kind = "not_located"
+    summary = ("SUCCESS when the skill's last try failed from a capture that did not locate "
+               "the device.")
+    _setting = "repark_when_unlocated"
+    _said = ("the device was not located in the capture the try acted from",
+             "the last try acted from a capture that located the device")
+
+    def _which(self, state) -> bool:
+        return state.capture is not None and state.capture.located_score is None
 
 
 class WithinLabels(ExecutiveNode):

@@ -78,6 +78,9 @@ class Perceive(GeneratorNode):
             if self.config["if_unseen"] != "failure":
                 raise
             self._gen = None
+            # the earlier capture stays for the next tries, but the last try's outcome is no
+            # longer news: conditions on it (stopped_by_safety) read only this look's tries
+            self.context.state(self.config["device"], self.config["skill"]).outcome = None
             return self.fail(f"not seen: {exc}")
 
     def finish(self, capture: Capture) -> Status:
