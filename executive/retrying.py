@@ -48,11 +48,12 @@ def retry_after_failure(device: str, skill: str, tries: int, strategy: str = "mo
     are placed by where the base believes it stands) makes the robot drive to the device again
     and capture afresh before the next try, when the settings' ``repark_when_stopped`` is on:
     the base stops with another error — and so does a try that failed from a capture in which
-    the device was not located (``repark_when_unlocated``). With ``env``, a try that failed but moved the device (a
-    push that stayed in contact for centimetres) is followed, when the settings'
-    ``look_again_when_moved`` is on, by :func:`complement_check` — the complement once, from a
-    fresh capture: did the push shut the drawer after all? — and by a fresh capture for the next
-    try whatever the check found: the same capture shows the device where it no longer is.
+    the device was not located (``repark_when_unlocated``). With ``env``, a try that failed but
+    moved the device (a push that stayed in contact for centimetres) is followed, when the
+    settings' ``look_again_when_moved`` is on, by :func:`complement_check` — the complement
+    once, from a fresh capture: did the push shut the drawer after all? — and by a fresh capture
+    for the next try whatever the check found: the same capture shows the device where it no
+    longer is.
     With both, that look is taken from a new stop (``repark_when_moved``), and a complement the
     safety limits refused is tried again from a new stop, up to ``MOVED_CHECK_STOPS`` stops in
     all: the refusal says nothing about the device."""

@@ -55,13 +55,13 @@ class Settings:
     an execution try that failed but moved the device (a push that stayed in contact over
     centimetres), tries the complement once from a fresh capture to learn which state the device
     is in, and captures afresh for the next try — from a new stop with ``repark_when_moved``
-    (False); ``repark_when_unlocated`` (False) drives to
-    the device again and captures afresh after an execution try that failed from a capture in
-    which the device's landmark was not found (its candidates lay where the pose belief alone
-    put the device); ``zone_follows_device`` (False) moves
-    the device's safe zone with the base's localization error as the device shows it: where this
-    capture's located reference lies (through the pose belief, in the map) minus where all
-    captures of the skill put it on average (the errors of many drives average out), ignored
+    (False); ``repark_when_unlocated`` (False) drives to the device again and captures afresh
+    after an execution try that failed from a capture in which the device's landmark was not
+    found (its candidates lay where the pose belief alone put the device);
+    ``zone_follows_device`` (False) moves the device's safe zone with the base's localization
+    error as the device shows it: where this capture's located reference lies (through the pose
+    belief, in the map) minus where all captures of the skill put it on average (the errors of
+    many drives average out), ignored
     beyond ``max_reference_offset`` — off by default: it helps a base that localizes badly and
     costs the drawers' labels with a good one (an open drawer's reference moves with the
     opening; docs/method.md);

@@ -182,8 +182,9 @@ class MovedTheDevice(_LastTryFailed):
 class NewStopWhenMoved(MovedTheDevice):
     """SUCCESS when the skill's last try failed but moved the device and the settings'
     ``repark_when_moved`` is on: the look that must follow is taken from a new stop — a push
-    that moved a drawer and still failed was, every time it was traced, one from a stop the
-    safe zone or the arm's reach placed badly (``executive.retrying``); FAILURE otherwise."""
+    that moved a drawer and still failed came, every time it was traced, from a stop 5–8 cm
+    farther back than the base believed, where the safe zone cuts a push before the drawer's
+    end stop (``executive.retrying``); FAILURE otherwise."""
 
     kind = "new_stop_when_moved"
     summary = "SUCCESS when the skill's last try moved the device and a new stop should follow."
