@@ -107,7 +107,9 @@ class Skill(ABC):
         With a ``safe_zone``, ``run`` gets a :class:`~skills.guard.ZoneGuard` view of the robot
         that keeps every arm motion in the zone (cut at its edge, refused, or stopped when
         something carries the tool out); a run where the guard had to act is a failure
-        (``guarded=True``) whose reason is the first thing it did. However the run ends —
+        (``guarded=True``) whose reason is the first thing it did — and, when the skill itself
+        reported success, one that moved the device (``moved=True``: a rocker the cut press had
+        already flipped). However the run ends —
         returned, raised or closed early — the arm is stopped and the gripper opened.
         """
         point = np.asarray(point, dtype=float).reshape(3)
@@ -129,6 +131,7 @@ class Skill(ABC):
                             f"expected an Outcome")
         if guard is not None and guard.violations:
             said = f" (the skill reported: {outcome.reason})" if outcome.reason else ""
+            # a run the skill's own sensors call a success changed the device, cut or not
             return Outcome(False, outcome.next_point, f"safe zone: {guard.violations[0]}{said}",
-                           guarded=True, moved=outcome.moved)
+                           guarded=True, moved=outcome.moved or outcome.success)
         return outcome

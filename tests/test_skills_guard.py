@@ -182,9 +182,24 @@ def test_execute_turns_a_guarded_run_into_a_failure_with_the_reason():
                               "[0.6, 0.0, 1.25] (base) would have left it by 8.0 cm "
                               "(the skill reported: slid)")
     assert robot.stop_calls == 1 and robot.tool_position()[2] <= 1.1515
+    assert outcome.guarded and outcome.moved   # the skill said success: the device changed
     unguarded = ScriptedRobot()
     outcome, _ = drive(SlidesOutTheTop().execute(unguarded, np.array([0.6, 0.0, 1.05])))
     assert outcome.success and unguarded.tool_position()[2] == pytest.approx(1.25)
+
+
+def test_a_guarded_run_the_skill_calls_a_failure_did_not_move_the_device():
+    """The guard cuts a run whose skill reports failure (and no motion of the device): the
+    Outcome is guarded but not moved — only a skill's own success, or its ``moved``, says the
+    device changed."""
+    class SlidesOutAndFails(SlidesOutTheTop):
+        def run(self, robot, point):
+            yield from super().run(robot, point)
+            return Outcome(False, point, "slid, nothing changed")
+
+    outcome, _ = drive(SlidesOutAndFails().execute(ScriptedRobot(), np.array([0.6, 0.0, 1.05]),
+                                                   safe_zone=ZONE))
+    assert outcome.guarded and not outcome.success and not outcome.moved
 
 
 def test_the_reference_skill_runs_unhindered_inside_its_zone():
