@@ -17,6 +17,22 @@ from learning import DeviceRecord
 ON, OFF = "scripted.on", "scripted.off"
 
 
+def _first_run_returns(skill, first, calls: list):
+    """``skill`` whose first run (counted in ``calls``, cleared after the tour) returns
+    ``first(point)`` instead of its own outcome."""
+    class FirstRunDiffers(skill):
+        def run(self, robot, point):
+            calls.append(point)
+            outcome = yield from super().run(robot, point)
+            return first(point) if len(calls) == 1 else outcome
+    return FirstRunDiffers
+
+
+def _moved_it(point):
+    from skills.api import Outcome
+    return Outcome(False, point, "scripted: moved it, then lost contact", moved=True)
+
+
 @pytest.fixture
 def handles(tmp_path):
     h = stand_in_handles(tmp_path / "s.db", seed=2, skills=scripted_pair(lambda p: p[2] > 1.0))
@@ -160,19 +176,10 @@ def test_a_try_that_moved_the_device_is_followed_by_its_complement_once(tmp_path
     same capture and never runs the complement before its tries are spent."""
     import dataclasses
     from executive.tracing import Tracer
-    from skills.api import Outcome
     on, off = scripted_pair(lambda p: p[2] > 1.0)
     calls = []
-
-    class MovesOnce(on):
-        def run(self, robot, point):
-            calls.append(point)
-            outcome = yield from super().run(robot, point)
-            if len(calls) == 1:
-                return Outcome(False, point, "scripted: moved it, then lost contact", moved=True)
-            return outcome
-
-    handles = stand_in_handles(tmp_path / "s.db", seed=2, skills=(MovesOnce, off))
+    handles = stand_in_handles(tmp_path / "s.db", seed=2,
+                               skills=(_first_run_returns(on, _moved_it, calls), off))
     try:
         env = BuildEnv(handles["home"], handles["registry"])
         run_tree(tour(env, DEVICE), context=Context(origin="tour"), **handles)
@@ -260,19 +267,10 @@ def test_the_look_after_a_moved_try_is_taken_from_a_new_stop(tmp_path, repark):
     from where it stands. Either way the complement succeeds and the skill's second try too."""
     import dataclasses
     from executive.tracing import Tracer
-    from skills.api import Outcome
     on, off = scripted_pair(lambda p: p[2] > 1.0)
     runs = []
-
-    class MovesOnce(on):
-        def run(self, robot, point):
-            runs.append(point)
-            outcome = yield from super().run(robot, point)
-            if len(runs) == 1:
-                return Outcome(False, point, "scripted: moved it, then lost contact", moved=True)
-            return outcome
-
-    handles = stand_in_handles(tmp_path / "s.db", seed=2, skills=(MovesOnce, off))
+    handles = stand_in_handles(tmp_path / "s.db", seed=2,
+                               skills=(_first_run_returns(on, _moved_it, runs), off))
     try:
         env = BuildEnv(handles["home"], handles["registry"])
         run_tree(tour(env, DEVICE), context=Context(origin="tour"), **handles)
@@ -310,16 +308,8 @@ def test_a_failed_try_from_a_capture_that_did_not_locate_the_device_drives_again
     from skills.api import Outcome
     on, off = scripted_pair(lambda p: p[2] > 1.0)
     runs = []
-
-    class MissesOnce(on):
-        def run(self, robot, point):
-            runs.append(point)
-            outcome = yield from super().run(robot, point)
-            if len(runs) == 1:
-                return Outcome(False, None, "scripted: missed")
-            return outcome
-
-    handles = stand_in_handles(tmp_path / "s.db", seed=2, skills=(MissesOnce, off))
+    missed = _first_run_returns(on, lambda point: Outcome(False, None, "scripted: missed"), runs)
+    handles = stand_in_handles(tmp_path / "s.db", seed=2, skills=(missed, off))
     try:
         env = BuildEnv(handles["home"], handles["registry"])
         run_tree(tour(env, DEVICE), context=Context(origin="tour"), **handles)
