@@ -152,7 +152,8 @@ class DrawerClose(_Drawer):
         Param("push_distance", float, 0.32, "how far past the contact the gripper pushes (m)",
               0.05, 0.4),
         Param("contact_gap", float, 0.1, "contact may drop out this long and still count as "
-              "staying in contact (s)", 0.0, 1.0),
+              "staying in contact (s); a tool standing still keeps counting as blocked",
+              0.0, 1.0),
         Param("probe", float, 0.03, "after a push that ran its whole way, how far a slow probe "
               "pushes on to feel the closed drawer (m)", 0.005, 0.08),
         Param("flush_margin", float, 0.02, "after the push, surface this much nearer than where "
@@ -172,13 +173,15 @@ class DrawerClose(_Drawer):
 
         def pushing(tick: int) -> str | None:
             x = robot.tool_position()[0]
-            if robot.fingertip_contact():
-                track["last_touch"] = robot.time()
-            elif robot.time() - track["last_touch"] > cfg["contact_gap"]:
-                return "lost contact"
             track["still"] = track["still"] + 1 if x - track["x"] < 0.0005 else 0
             track["travel"] += max(0.0, x - track["x"])
             track["x"] = x
+            if robot.fingertip_contact():
+                track["last_touch"] = robot.time()
+            elif robot.time() - track["last_touch"] > cfg["contact_gap"] and not track["still"]:
+                # only a tool that moves on has lost the drawer: one held still against a
+                # shut drawer is blocked, though its pressure sensor may flicker off
+                return "lost contact"
             return "blocked" if track["still"] >= 6 else None
 
         # keep the arm's last centimetres for the probe: a drawer that closes there is felt
