@@ -53,14 +53,15 @@ def make_strategy(name: str, settings: Any, handles: dict[str, Any] | None = Non
                   borrowed: bool = False):
     """An instance of strategy ``name`` with the run's settings for the built-ins' options;
     ``borrowed``: the classifier also learns from other devices' examples (fewer own labels of
-    each class are then enough before the stop rule may end learning)."""
+    each class are then enough before the stop rule may end learning, and the tour's explore
+    looks for successes once the borrowed boundary keeps failing: ``seek_success``)."""
     options: dict[str, Any] = {}
     if name == "active":
         minimum = settings.prior_min_per_class if borrowed else settings.min_per_class
         options = dict(stop=settings.stop_rule, min_per_class=minimum,
                        stable_labels=settings.stable_labels, stable_kappa=settings.stable_kappa)
     elif name == "explore":
-        options = dict(spacing=settings.explore_spacing)
+        options = dict(spacing=settings.explore_spacing, seek_success=borrowed)
     options.update(getattr(settings, "strategy_options", {}).get(name, {}))
     return strategy_registry(handles).create(name, **options)
 

@@ -190,17 +190,24 @@ class Explore(QueryStrategy):
 
     The candidates were drawn from the search prior, so this still favours the prior's centre,
     but never spends a label next to one it already has; when every candidate is that close, the
-    one farthest from the tried points is taken.
+    one farthest from the tried points is taken. With a classifier (borrowed examples, or once
+    the skill has a success and a failure), the far candidate closest to its boundary is taken
+    — unless ``seek_success`` is on, the skill has more failures than successes and every far
+    candidate is predicted to fail: then the predicted success farthest from the tried points
+    (the tries have covered where the skill succeeded; a boundary borrowed from another device
+    can lie where this one always fails). The executive turns ``seek_success`` on for a skill
+    that borrows.
     """
 
     name = "explore"
     summary = "a random candidate away from the points already tried (home tour)"
 
-    def __init__(self, spacing: float = 0.015):
+    def __init__(self, spacing: float = 0.015, seek_success: bool = False):
         if not spacing >= 0:
             raise ValueError(f"The 'spacing' parameter of Explore must be >= 0. Got "
                              f"{spacing!r} instead.")
         self.spacing = float(spacing)
+        self.seek_success = bool(seek_success)
 
     def select(self, query: Query) -> Pick:
         n = len(query)
@@ -221,7 +228,20 @@ class Explore(QueryStrategy):
             return Pick(best, False, f"every candidate is within {self.spacing * 100:.1f} cm of "
                                      f"a tried point: the farthest ({gaps[best] * 100:.1f} cm)")
         if query.model is not None:      # a classifier already (borrowed examples): ask it
-            margins = np.abs(np.asarray(query.model.decision_function(query.features[far])))
+            decision = np.asarray(query.model.decision_function(query.features), float)
+            failures, successes = query.counts
+            hopeful = np.flatnonzero(decision > 0)
+            if (self.seek_success and failures > successes and hopeful.size
+                    and not (decision[far] > 0).any()):
+                # more failures than successes, and every candidate away from the tried points
+                # is predicted to fail as well: the success region has been tried all over (or
+                # borrowed examples put it elsewhere) — the lacking class is where to look
+                best = int(hopeful[np.argmax(gaps[hopeful])])
+                return Pick(best, False, f"{failures} failures, {successes} successes, every "
+                                         f"candidate away from tried points predicted to fail: "
+                                         f"the predicted success farthest from them "
+                                         f"({gaps[best] * 100:.1f} cm)", abs(float(decision[best])))
+            margins = np.abs(decision[far])
             best = int(far[closest_to_boundary(margins)])
             return Pick(best, False, f"closest to the boundary (|d| = {margins.min():.3f}) "
                                      f"among the {far.size} candidates away from tried points",

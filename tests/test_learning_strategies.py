@@ -157,6 +157,32 @@ def test_explore_with_a_classifier_asks_it_among_the_far_candidates():
     assert Explore(spacing=0.015).select(q).index == 2
 
 
+def test_explore_lacking_successes_takes_the_predicted_success_farthest_from_the_tries():
+    """With seek_success (a skill that borrows), more failures than successes and every far
+    candidate predicted to fail (the tried points cover the predicted success region): the
+    predicted success farthest from the tried points is taken, not another likely miss. With as
+    many successes as failures, or without seek_success, the boundary rule stands."""
+    positions = np.array([[x, 0.0, 0.0] for x in (0.0, 0.008, 0.012, 0.05, 0.08)])
+    features = np.array([[0.5], [0.4], [0.3], [-0.1], [-0.6]])   # 0–2 predicted to succeed
+    tried = np.array([[0.001, 0.0, 0.0]])                        # next to candidate 0
+    lacking = Query(features, np.random.default_rng(0), Threshold(0.0), counts=(6, 1),
+                    positions=positions, tried=tried)
+    pick = Explore(spacing=0.015, seek_success=True).select(lacking)
+    assert pick.index == 2 and "predicted success farthest" in pick.reason
+    assert Explore(spacing=0.015).select(lacking).index == 3      # closest to the boundary
+    balanced = Query(features, np.random.default_rng(0), Threshold(0.0), counts=(1, 1),
+                     positions=positions, tried=tried)
+    assert Explore(spacing=0.015, seek_success=True).select(balanced).index == 3
+
+
+def test_explore_seeks_success_only_for_a_skill_that_borrows():
+    """make_strategy turns seek_success on exactly when the classifier borrows."""
+    from executive.querying import make_strategy
+    from executive.settings import Settings
+    assert make_strategy("explore", Settings(), borrowed=True).seek_success
+    assert not make_strategy("explore", Settings(), borrowed=False).seek_success
+
+
 # --- Active ---------------------------------------------------------------------------------
 
 def test_active_without_a_classifier_picks_at_random_like_random():
