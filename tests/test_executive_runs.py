@@ -33,6 +33,37 @@ def _moved_it(point):
     return Outcome(False, point, "scripted: moved it, then lost contact", moved=True)
 
 
+def _toured(tmp_path, skills):
+    """Stand-in handles with these two skills, the device toured; (handles, env)."""
+    handles = stand_in_handles(tmp_path / "s.db", seed=2, skills=skills)
+    try:
+        env = BuildEnv(handles["home"], handles["registry"])
+        run_tree(tour(env, DEVICE), context=Context(origin="tour"), **handles)
+    except BaseException:
+        handles["store"].close()
+        raise
+    return handles, env
+
+
+def _operate_with(handles, env, **settings):
+    """operate ON (3 tries) with these settings changed, asserting it succeeded; the run's
+    context and tracer."""
+    import dataclasses
+    from executive.tracing import Tracer
+    handles["settings"] = dataclasses.replace(handles["settings"], **settings)
+    tracer, context = Tracer(), Context(origin="runtime")
+    result = run_tree(operate(env, DEVICE, ON, tries=3, skip_if_done=False),
+                      context=context, tracer=tracer, **handles)
+    assert result.status.name == "SUCCESS" and not result.fault
+    return context, tracer
+
+
+def _succeeded(tracer, kind):
+    """How many nodes whose name starts with ``kind`` succeeded in the traced run."""
+    return sum(e["node"].rsplit("/", 1)[-1].startswith(kind) for e in tracer.events
+               if e["status"] == "SUCCESS")
+
+
 @pytest.fixture
 def handles(tmp_path):
     h = stand_in_handles(tmp_path / "s.db", seed=2, skills=scripted_pair(lambda p: p[2] > 1.0))
@@ -174,23 +205,12 @@ def test_a_try_that_moved_the_device_is_followed_by_its_complement_once(tmp_path
     fresh capture; the complement succeeds, so the failure is marked wrong_state and the skill
     succeeds at its second try. With ``look_again_when_moved`` off the skill retries from the
     same capture and never runs the complement before its tries are spent."""
-    import dataclasses
-    from executive.tracing import Tracer
     on, off = scripted_pair(lambda p: p[2] > 1.0)
     calls = []
-    handles = stand_in_handles(tmp_path / "s.db", seed=2,
-                               skills=(_first_run_returns(on, _moved_it, calls), off))
+    handles, env = _toured(tmp_path, (_first_run_returns(on, _moved_it, calls), off))
     try:
-        env = BuildEnv(handles["home"], handles["registry"])
-        run_tree(tour(env, DEVICE), context=Context(origin="tour"), **handles)
         calls.clear()
-        handles["settings"] = dataclasses.replace(handles["settings"],
-                                                  look_again_when_moved=look)
-        tracer = Tracer()
-        context = Context(origin="runtime")
-        result = run_tree(operate(env, DEVICE, ON, tries=3, skip_if_done=False),
-                          context=context, tracer=tracer, **handles)
-        assert result.status.name == "SUCCESS" and not result.fault
+        context, _ = _operate_with(handles, env, look_again_when_moved=look)
         skills_run = [e["skill"] for e in context.log]
         runtime = handles["store"].examples(DEVICE, ON, origin="runtime")
         if look:
@@ -212,8 +232,6 @@ def test_a_refused_complement_after_a_moved_try_is_tried_again_from_a_new_stop(t
     it) is tried again from a new stop; it succeeds there, so the skill's failure is marked
     wrong_state and its second try succeeds. With ``repark_when_stopped`` off the refusal
     ends the check: the belief stays unchecked and the skill tries again from its fresh look."""
-    import dataclasses
-    from executive.tracing import Tracer
     from skills.api import Outcome
     on, off = scripted_pair(lambda p: p[2] > 1.0)
     runs = {"on": 0, "off": 0}
@@ -234,21 +252,12 @@ def test_a_refused_complement_after_a_moved_try_is_tried_again_from_a_new_stop(t
                 return Outcome(False, None, "scripted: outside the safe zone", refused=True)
             return outcome
 
-    handles = stand_in_handles(tmp_path / "s.db", seed=2, skills=(MovesOnce, RefusedOnce))
+    handles, env = _toured(tmp_path, (MovesOnce, RefusedOnce))
     try:
-        env = BuildEnv(handles["home"], handles["registry"])
-        run_tree(tour(env, DEVICE), context=Context(origin="tour"), **handles)
         runs.update(on=0, off=0)
-        handles["settings"] = dataclasses.replace(handles["settings"], repark_when_moved=False,
-                                                  repark_when_stopped=repark)
-        tracer = Tracer()
-        context = Context(origin="runtime")
-        result = run_tree(operate(env, DEVICE, ON, tries=3, skip_if_done=False),
-                          context=context, tracer=tracer, **handles)
-        assert result.status.name == "SUCCESS" and not result.fault
-        finished = [e["node"].rsplit("/", 1)[-1] for e in tracer.events
-                    if e["status"] == "SUCCESS"]
-        navigations = sum(n.startswith("nav_to_device") for n in finished)
+        _, tracer = _operate_with(handles, env, repark_when_moved=False,
+                                  repark_when_stopped=repark)
+        navigations = _succeeded(tracer, "nav_to_device")
         runtime = handles["store"].examples(DEVICE, ON, origin="runtime")
         if repark:
             assert runs == {"on": 2, "off": 2} and navigations == 2
@@ -265,22 +274,12 @@ def test_the_look_after_a_moved_try_is_taken_from_a_new_stop(tmp_path, repark):
     """operate: after a try that failed but moved the device, the robot drives to the device
     again before the complement's look (``repark_when_moved``); with the setting off it looks
     from where it stands. Either way the complement succeeds and the skill's second try too."""
-    import dataclasses
-    from executive.tracing import Tracer
     on, off = scripted_pair(lambda p: p[2] > 1.0)
     runs = []
-    handles = stand_in_handles(tmp_path / "s.db", seed=2,
-                               skills=(_first_run_returns(on, _moved_it, runs), off))
+    handles, env = _toured(tmp_path, (_first_run_returns(on, _moved_it, runs), off))
     try:
-        env = BuildEnv(handles["home"], handles["registry"])
-        run_tree(tour(env, DEVICE), context=Context(origin="tour"), **handles)
         runs.clear()
-        handles["settings"] = dataclasses.replace(handles["settings"], repark_when_moved=repark)
-        tracer = Tracer()
-        context = Context(origin="runtime")
-        result = run_tree(operate(env, DEVICE, ON, tries=3, skip_if_done=False),
-                          context=context, tracer=tracer, **handles)
-        assert result.status.name == "SUCCESS" and not result.fault
+        context, tracer = _operate_with(handles, env, repark_when_moved=repark)
         order = [e["node"].rsplit("/", 1)[-1].split("(")[0] for e in tracer.events
                  if e["status"] == "SUCCESS" and e["node"].rsplit("/", 1)[-1].startswith(
                      ("nav_to_device", "new_stop_when_moved", "act("))]
@@ -302,17 +301,13 @@ def test_a_failed_try_from_a_capture_that_did_not_locate_the_device_drives_again
     (the candidates lay where the pose belief alone put the device) makes the robot drive to
     the device again and capture afresh before the next try; with ``repark_when_unlocated``
     off the next try comes from the same capture."""
-    import dataclasses
     import executive.looking as looking
-    from executive.tracing import Tracer
     from skills.api import Outcome
     on, off = scripted_pair(lambda p: p[2] > 1.0)
     runs = []
     missed = _first_run_returns(on, lambda point: Outcome(False, None, "scripted: missed"), runs)
-    handles = stand_in_handles(tmp_path / "s.db", seed=2, skills=(missed, off))
+    handles, env = _toured(tmp_path, (missed, off))
     try:
-        env = BuildEnv(handles["home"], handles["registry"])
-        run_tree(tour(env, DEVICE), context=Context(origin="tour"), **handles)
         runs.clear()
         located, scores = looking._locate, []
 
@@ -322,17 +317,10 @@ def test_a_failed_try_from_a_capture_that_did_not_locate_the_device_drives_again
             return (reference, None, shift) if len(scores) == 1 else (reference, score, shift)
 
         monkeypatch.setattr(looking, "_locate", first_look_unlocated)
-        handles["settings"] = dataclasses.replace(handles["settings"],
-                                                  repark_when_unlocated=repark)
-        tracer = Tracer()
-        result = run_tree(operate(env, DEVICE, ON, tries=3, skip_if_done=False),
-                          context=Context(origin="runtime"), tracer=tracer, **handles)
-        assert result.status.name == "SUCCESS" and not result.fault
+        _, tracer = _operate_with(handles, env, repark_when_unlocated=repark)
         assert scores[0] is not None      # the landmark was there: only this test hid it
-        finished = [e["node"].rsplit("/", 1)[-1] for e in tracer.events
-                    if e["status"] == "SUCCESS"]
-        navigations = sum(n.startswith("nav_to_device") for n in finished)
-        not_located = sum(n.startswith("not_located") for n in finished)
+        navigations = _succeeded(tracer, "nav_to_device")
+        not_located = _succeeded(tracer, "not_located")
         frames = [e.frame_id for e in handles["store"].examples(DEVICE, ON, origin="runtime")]
         assert len(runs) == 2 and len(frames) == 2
         if repark:
