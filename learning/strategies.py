@@ -228,20 +228,23 @@ class Explore(QueryStrategy):
             return Pick(best, False, f"every candidate is within {self.spacing * 100:.1f} cm of "
                                      f"a tried point: the farthest ({gaps[best] * 100:.1f} cm)")
         if query.model is not None:      # a classifier already (borrowed examples): ask it
-            decision = np.asarray(query.model.decision_function(query.features), float)
             failures, successes = query.counts
-            hopeful = np.flatnonzero(decision > 0)
-            if (self.seek_success and failures > successes and hopeful.size
-                    and not (decision[far] > 0).any()):
-                # more failures than successes, and every candidate away from the tried points
-                # is predicted to fail as well: the success region has been tried all over (or
-                # borrowed examples put it elsewhere) — the lacking class is where to look
-                best = int(hopeful[np.argmax(gaps[hopeful])])
-                return Pick(best, False, f"{failures} failures, {successes} successes, every "
-                                         f"candidate away from tried points predicted to fail: "
-                                         f"the predicted success farthest from them "
-                                         f"({gaps[best] * 100:.1f} cm)", abs(float(decision[best])))
-            margins = np.abs(decision[far])
+            if self.seek_success and failures > successes:
+                decision = np.asarray(query.model.decision_function(query.features), float)
+                hopeful = np.flatnonzero(decision > 0)
+                if hopeful.size and not (decision[far] > 0).any():
+                    # every candidate away from the tried points is predicted to fail as well:
+                    # the success region has been tried all over (or borrowed examples put it
+                    # elsewhere) — the lacking class is where to look
+                    best = int(hopeful[np.argmax(gaps[hopeful])])
+                    return Pick(best, False, f"{failures} failures, {successes} successes, "
+                                             f"every candidate away from tried points predicted "
+                                             f"to fail: the predicted success farthest from them "
+                                             f"({gaps[best] * 100:.1f} cm)",
+                                abs(float(decision[best])))
+                margins = np.abs(decision[far])
+            else:
+                margins = np.abs(np.asarray(query.model.decision_function(query.features[far])))
             best = int(far[closest_to_boundary(margins)])
             return Pick(best, False, f"closest to the boundary (|d| = {margins.min():.3f}) "
                                      f"among the {far.size} candidates away from tried points",
