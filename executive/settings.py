@@ -83,7 +83,12 @@ class Settings:
     Where to act: ``execution_choice`` — ``"kde"`` (the paper: the density mode of the
     positively classified candidates, weighted as ``mode_weighting`` says: ``"decision"`` or
     ``"none"``, the paper) or ``"deepest"`` (the predicted success farthest from every predicted
-    failure, decision < ``deepest_margin`` counting as failure); ``explore_retry_every`` (0):
+    failure, decision < ``deepest_margin`` counting as failure; ``rate_tolerance`` < 1: only
+    among the predicted successes whose nearby examples succeeded, kernel-weighted, within that
+    much as often as the best's — an outcome partly chance keeps its rate near ½ where the
+    decision value may not; ``deepest_without_boundary`` — ``"mode"`` or ``"largest"``: with
+    every candidate predicted to succeed, their density mode or the largest decision value);
+    ``explore_retry_every`` (0):
     after two misses every such retry tries the boundary away from the misses.
 
     Other devices: ``prior`` — ``"auto"`` borrows the examples of the other devices of the
@@ -114,6 +119,8 @@ class Settings:
     mode_weighting: str = "decision"
     execution_choice: str = "deepest"
     deepest_margin: float = 0.5
+    rate_tolerance: float = 0.2
+    deepest_without_boundary: str = "mode"
     explore_retry_every: int = 2
     runtime_sigma_scale: float = 0.5
     converged_without_failure: int = 12
@@ -233,4 +240,5 @@ def _choices(name: str) -> list[str] | None:
         from learning.strategies import STOP_RULES
         return list(STOP_RULES)
     return {"execution_choice": ["deepest", "kde"], "mode_weighting": ["decision", "none"],
+            "deepest_without_boundary": ["mode", "largest"],
             "prior": ["auto", "none"]}.get(name)

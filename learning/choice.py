@@ -95,7 +95,9 @@ def _spanned_coordinates(p: np.ndarray, rel_tol: float = 1e-6) -> np.ndarray:
 
 
 def deepest_point(points: np.ndarray, decision: np.ndarray, *, tie: float = 0.001,
-                  margin: float = 0.0) -> tuple[int, str]:
+                  margin: float = 0.0, rate: np.ndarray | None = None,
+                  rate_tolerance: float = 1.0, without_boundary: str = "mode"
+                  ) -> tuple[int, str]:
     """Index of the candidate predicted to succeed that lies farthest from every candidate
     predicted to fail (the centre of the largest empty circle of the success region), and a
     reason. Execution noise and localisation error move the finger a few millimetres; this
@@ -113,14 +115,36 @@ def deepest_point(points: np.ndarray, decision: np.ndarray, *, tie: float = 0.00
     positive = decision > margin
     if not positive.any():
         positive = decision > 0
+    if without_boundary not in ("mode", "largest"):
+        raise ValueError(f"without_boundary must be 'mode' or 'largest'; got {without_boundary!r}")
     best = int(np.argmax(decision))
+    if positive.all() and without_boundary == "mode":
+        likely = _likely(rate, rate_tolerance, np.arange(len(points)))
+        i, reason = choose_point(points, np.where(likely, 1.0, -1.0))
+        return i, f"every candidate predicted to succeed: {reason}"
     if not positive.any() or positive.all():
         what = "no candidate predicted to succeed" if not positive.any() else \
             "every candidate predicted to succeed"
         return best, f"{what}: taking the largest decision value {decision[best]:.3f}"
-    depth = cKDTree(points[~positive]).query(points[positive], k=1)[0]
     candidates = np.flatnonzero(positive)
+    depth = cKDTree(points[~positive]).query(points[candidates], k=1)[0]
+    note = ""
+    likely = _likely(rate, rate_tolerance, candidates)
+    if not likely.all():
+        kept = np.asarray(rate, dtype=np.float64).reshape(-1)[candidates[likely]]
+        note = (f", of the {likely.sum()} whose neighbours succeeded most often "
+                f"({kept.min():.2f}–{kept.max():.2f})")
+        candidates, depth = candidates[likely], depth[likely]
     deep = depth >= depth.max() - tie
     chosen = int(candidates[deep][np.argmax(decision[candidates[deep]])])
-    return chosen, (f"deepest of {positive.sum()} positive candidates: {depth.max() * 100:.1f} cm "
-                    f"from the nearest predicted failure")
+    return chosen, (f"deepest of {positive.sum()} positive candidates{note}: "
+                    f"{depth.max() * 100:.1f} cm from the nearest predicted failure")
+
+
+def _likely(rate: np.ndarray | None, tolerance: float, candidates: np.ndarray) -> np.ndarray:
+    """Which of ``candidates`` have a ``rate`` within ``tolerance`` of their best (all of them
+    without a rate or with tolerance >= 1)."""
+    if rate is None or tolerance >= 1.0:
+        return np.ones(len(candidates), bool)
+    r = np.asarray(rate, dtype=np.float64).reshape(-1)[candidates]
+    return r >= r.max() - tolerance

@@ -121,6 +121,7 @@ class BalancedSVM(ClassifierMixin, BaseEstimator):
         self.dual_coef_ = svc.dual_coef_
         self.intercept_ = svc.intercept_
         self._sv_sq_norms = np.einsum("ij,ij->i", self.support_vectors_, self.support_vectors_)
+        self.fit_X_, self.fit_positive_, self.fit_weight_ = X_u, pos_u, w_u
         return self
 
     def _gamma_for(self, X: np.ndarray, weight: np.ndarray) -> float:
@@ -148,6 +149,24 @@ class BalancedSVM(ClassifierMixin, BaseEstimator):
                 - 2.0 * X @ self.support_vectors_.T
             kernel = np.exp(-self.gamma_ * np.maximum(sq, 0.0))
             return kernel @ self.dual_coef_[0] + self.intercept_[0]
+
+    def success_rate(self, X, prior: tuple[float, float] = (1.0, 1.0)) -> np.ndarray:
+        """How often the training examples near each row of ``X`` succeeded: their success
+        frequency weighted by the fit's RBF kernel and their sample weights, with ``prior``
+        pseudo-examples (successes, failures) — a Beta prior. Unlike the decision value it
+        stays near ½ where the examples disagree (an outcome that is partly chance); with
+        ``prior=(1, 0)`` a place no example is near counts as a success."""
+        check_is_fitted(self, "fit_X_")
+        X = validate_data(self, X, accept_sparse=False, dtype=np.float64, reset=False)
+        wins0, fails0 = (float(v) for v in prior)
+        if wins0 < 0 or fails0 < 0 or not wins0 + fails0 > 0:
+            raise ValueError(f"prior must be two pseudo-counts >= 0, not both 0; got {prior!r}")
+        with single_blas_thread():
+            sq = np.einsum("ij,ij->i", X, X)[:, None] \
+                + np.einsum("ij,ij->i", self.fit_X_, self.fit_X_)[None, :] - 2.0 * X @ self.fit_X_.T
+            kernel = np.exp(-self.gamma_ * np.maximum(sq, 0.0)) * self.fit_weight_[None, :]
+        wins = kernel @ self.fit_positive_.astype(np.float64)
+        return (wins + wins0) / (kernel.sum(axis=1) + wins0 + fails0)
 
     def predict(self, X) -> np.ndarray:
         """Predicted labels, from ``classes_``: the success label where the decision is > 0."""

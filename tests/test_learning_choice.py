@@ -1,5 +1,6 @@
 """Tests of the execution-time point choice by kernel density mode."""
 import numpy as np
+import pytest
 
 from learning import choose_point
 
@@ -117,16 +118,23 @@ def test_deepest_point_margin_counts_weak_positives_as_failures():
     assert deepest_point(points, decision, margin=5.0)[0] == loose
 
 
-def test_deepest_point_without_a_boundary_takes_the_largest_decision():
-    """No predicted failure (or no predicted success) among the candidates: argmax decision."""
+def test_deepest_point_without_a_boundary_takes_the_density_mode_or_the_largest_decision():
+    """Every candidate predicted to succeed: by default the densest candidate (they are sampled
+    around where the skill worked), not the largest decision, which lies at the view's rim;
+    ``without_boundary="largest"`` takes that. No predicted success: the largest decision."""
     from learning.choice import deepest_point
     rng = np.random.default_rng(11)
-    points = rng.uniform(-0.03, 0.03, (50, 3))
-    decision = rng.uniform(0.1, 2.0, 50)
+    points = rng.normal(0.0, 0.02, (400, 3))
+    decision = 0.6 + np.linalg.norm(points, axis=1) * 20.0     # largest far from the centre
     i, reason = deepest_point(points, decision)
-    assert i == int(np.argmax(decision)) and "every candidate predicted to succeed" in reason
+    assert np.linalg.norm(points[i]) < 0.012 and "every candidate predicted to succeed" in reason
+    assert "density mode" in reason
+    i, reason = deepest_point(points, decision, without_boundary="largest")
+    assert i == int(np.argmax(decision)) and "taking the largest decision value" in reason
     i, reason = deepest_point(points, -decision)
     assert i == int(np.argmax(-decision)) and "no candidate predicted to succeed" in reason
+    with pytest.raises(ValueError, match="without_boundary"):
+        deepest_point(points, decision, without_boundary="edge")
 
 
 def test_deepest_point_needs_one_decision_per_point():
@@ -137,3 +145,19 @@ def test_deepest_point_needs_one_decision_per_point():
         deepest_point(np.zeros((4, 3)), np.ones(3))
     with pytest.raises(ValueError, match="got 0 and 0"):
         deepest_point(np.zeros((0, 3)), np.zeros(0))
+
+
+def test_deepest_point_with_a_rate_keeps_to_where_examples_succeeded_most():
+    """A large region whose examples succeed half the time loses to a smaller one whose
+    examples always succeed once ``rate_tolerance`` < 1; tolerance 1 is the plain choice."""
+    from learning.choice import deepest_point
+    points = _wall_grid()
+    chancy = _disk(points, (0.015, 0.0), 0.022)
+    sure = _disk(points, (-0.022, 0.0), 0.012)
+    decision = np.where(chancy | sure, 1.0, -1.0)
+    rate = np.where(sure, 0.8, np.where(chancy, 0.5, 0.2))
+    plain, _ = deepest_point(points, decision, rate=rate, rate_tolerance=1.0)
+    assert np.linalg.norm(points[plain, 1:] - [0.015, 0.0]) < 0.004
+    i, reason = deepest_point(points, decision, rate=rate, rate_tolerance=0.1)
+    assert np.linalg.norm(points[i, 1:] - [-0.022, 0.0]) < 0.003
+    assert "succeeded most often (0.80–0.80)" in reason

@@ -139,3 +139,29 @@ def test_is_a_scikit_learn_estimator():
 def test_scikit_learn_estimator_checks(estimator, check):
     """scikit-learn's own estimator checks (binary-only classifier, dense input) all pass."""
     check(estimator)
+
+
+def test_success_rate_is_the_kernel_weighted_frequency_of_the_examples():
+    """Where the examples agree the rate follows them; where they disagree (the same place
+    failed and succeeded) it stays near ½ although the decision value is confidently
+    positive there; far from every example it is the prior's ½; weights count as copies."""
+    X = np.array([[0.0, 0.0]] * 4 + [[0.1, 0.0]] * 2 + [[3.0, 0.0]] * 3 + [[-3.0, 0.0]] * 6)
+    y = np.array([1, 1, 0, 0, 1, 0] + [1] * 3 + [0] * 6)
+    svm = BalancedSVM(gamma=1.0).fit(X, y)
+    rate = svm.success_rate(np.array([[0.05, 0.0], [3.0, 0.0], [-3.0, 0.0], [0.0, 40.0]]))
+    assert abs(rate[0] - 0.5) < 0.05
+    assert rate[1] > 0.75 and rate[2] < 0.15 and abs(rate[3] - 0.5) < 1e-9
+    more = BalancedSVM(gamma=1.0).fit(X, y, sample_weight=np.r_[[3.0, 3.0], np.ones(13)])
+    assert more.success_rate(np.array([[0.05, 0.0]]))[0] > rate[0] + 0.1
+
+
+def test_success_rate_prior_decides_where_no_example_is():
+    """prior=(1, 0): a place far from every example counts as a success; a bad prior is a
+    ValueError."""
+    X = np.array([[0.0, 0.0], [3.0, 0.0]])
+    svm = BalancedSVM(gamma=1.0).fit(X, np.array([0, 1]))
+    far = np.array([[0.0, 40.0]])
+    assert svm.success_rate(far, prior=(1.0, 0.0))[0] == pytest.approx(1.0)
+    assert svm.success_rate(np.array([[0.0, 0.0]]), prior=(1.0, 0.0))[0] == pytest.approx(0.5, abs=1e-3)
+    with pytest.raises(ValueError, match="pseudo-counts"):
+        svm.success_rate(far, prior=(0.0, 0.0))

@@ -1,23 +1,30 @@
 """Pictures like the paper's Fig. 9: the camera image, candidates green where the SVM predicts
-success and red where it predicts failure, and the point the executive would act at."""
+success (pale below the margin the deepest-point choice asks for) and red where it predicts
+failure, and the point the executive would act at."""
 from __future__ import annotations
 
 from pathlib import Path
 
 import numpy as np
 
-__all__ = ["classify_view", "draw_overlay"]
+__all__ = ["classify_view", "choice_margin", "draw_overlay"]
 
 
 def classify_view(view, model, settings) -> tuple[np.ndarray, int | None, str]:
     """Decision values of the view's candidates (a Capture) and the candidate execution would
     act at (the executive's own choice); ``model`` None gives no decisions and no choice."""
-    from executive.nodes.select import execution_point
+    from executive.nodes.select import execution_point, execution_rate
     if model is None:
         return None, None, "no classifier"
     decision = np.asarray(model.decision_function(view.features), float)
-    index, reason = execution_point(settings, view.points, decision)
+    rate = execution_rate(settings, model, view.features)
+    index, reason = execution_point(settings, view.points, decision, rate)
     return decision, int(index), reason
+
+
+def choice_margin(settings) -> float:
+    """The decision value below which the execution choice counts a candidate as a failure."""
+    return float(settings.deepest_margin) if settings.execution_choice == "deepest" else 0.0
 
 
 def _crop(pixels: np.ndarray, shape, margin: int = 12) -> tuple[int, int, int, int]:
@@ -31,9 +38,10 @@ def _crop(pixels: np.ndarray, shape, margin: int = 12) -> tuple[int, int, int, i
 
 
 def draw_overlay(path: str | Path, view, decision: np.ndarray | None, chosen: int | None, *,
-                 title: str) -> Path:
+                 title: str, margin: float = 0.0) -> Path:
     """Write a two-panel PNG: the whole image with the zoom box, and the zoomed device with
-    each candidate as a dot (green: predicted success, red: failure) and the chosen point."""
+    each candidate as a dot (green: predicted success, pale green: success below ``margin``,
+    red: failure) and the chosen point."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -53,10 +61,16 @@ def draw_overlay(path: str | Path, view, decision: np.ndarray | None, chosen: in
                            f"examples of one class only")
     else:
         positive = decision > 0
+        sure = decision > max(margin, 0.0)
         zoom.scatter(pixels[~positive, 0], pixels[~positive, 1], s=size, c="red", alpha=0.55,
                      lw=0, label=f"predicted failure ({int((~positive).sum())})")
-        zoom.scatter(pixels[positive, 0], pixels[positive, 1], s=size, c="lime", alpha=0.8,
-                     lw=0, label=f"predicted success ({int(positive.sum())})")
+        if margin > 0:
+            weak = positive & ~sure
+            zoom.scatter(pixels[weak, 0], pixels[weak, 1], s=size, c="palegreen", alpha=0.8,
+                         lw=0, label=f"predicted success, below the margin {margin:g} "
+                                     f"({int(weak.sum())})")
+        zoom.scatter(pixels[sure, 0], pixels[sure, 1], s=size, c="lime", alpha=0.8,
+                     lw=0, label=f"predicted success ({int(sure.sum())})")
     if chosen is not None:
         u, v = pixels[chosen]
         for ax in (full, zoom):
@@ -72,7 +86,7 @@ def draw_overlay(path: str | Path, view, decision: np.ndarray | None, chosen: in
     fig.suptitle(title, fontsize=10)
     fig.tight_layout(rect=(0, 0.07, 1, 1))
     handles, labels = zoom.get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=8, markerscale=2.5,
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8, markerscale=2.5,
                frameon=False)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

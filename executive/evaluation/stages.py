@@ -97,7 +97,7 @@ def pictures_stage(session, target: Target, cfg: EvalConfig, out: Path, seed: in
                    log: Log) -> PicturesResult:
     """Fig. 9 overlays per skill: from the parking pose right after training, and a new view;
     the point marked is where execution would act, and acting there says whether it works."""
-    from executive.evaluation.overlay import classify_view, draw_overlay
+    from executive.evaluation.overlay import choice_margin, classify_view, draw_overlay
     from executive.evaluation.views import label_by_execution, look, new_view
     from executive.evaluation.worldops import drive, start_state
     t = time.perf_counter()
@@ -129,7 +129,8 @@ def pictures_stage(session, target: Target, cfg: EvalConfig, out: Path, seed: in
             name = f"overlay_{target.home}_{device}_{skill.replace('.', '_')}_{which}.png"
             seen = "view at convergence (parking pose)" if which == "converged" else "a new view"
             title = f"{target.home} / {device} / {skill} — {seen}{verdict}"
-            path = draw_overlay(out / "pictures" / name, view, decision, chosen, title=title)
+            path = draw_overlay(out / "pictures" / name, view, decision, chosen, title=title,
+                                margin=choice_margin(session.settings))
             pictures.append(Picture(skill, which, f"pictures/{path.name}",
                                     None if decision is None else float((decision > 0).mean()),
                                     verdict.endswith("succeeded")))

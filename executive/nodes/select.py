@@ -7,7 +7,8 @@ from executive.nodes.base import ExecutiveNode, Status
 from executive.querying import StrategyChoices
 from skills.params import REQUIRED, Param
 
-__all__ = ["SelectPoint", "LEARNING_STRATEGIES", "STRATEGIES", "execution_point"]
+__all__ = ["SelectPoint", "LEARNING_STRATEGIES", "STRATEGIES", "execution_point",
+           "execution_rate"]
 
 LEARNING_STRATEGIES = StrategyChoices()
 """Every registered query strategy (the built-ins: active, closest, random, explore)."""
@@ -15,15 +16,29 @@ STRATEGIES = StrategyChoices("mode")
 """What a ``strategy`` parameter accepts: a query strategy, or ``mode`` (execution)."""
 
 
-def execution_point(settings, points: np.ndarray, decision: np.ndarray) -> tuple[int, str]:
+def execution_point(settings, points: np.ndarray, decision: np.ndarray,
+                    rate: np.ndarray | None = None) -> tuple[int, str]:
     """Where to act during execution, among candidates with these ``decision`` values: the
-    deepest point of the predicted success region (``execution_choice="deepest"``) or the
-    paper's density mode of the positives (``"kde"``, weighted as ``mode_weighting`` says)."""
+    deepest point of the predicted success region (``execution_choice="deepest"``; with
+    ``rate``, among the candidates whose examples succeeded most often, ``rate_tolerance``) or
+    the paper's density mode of the positives (``"kde"``, weighted as ``mode_weighting``
+    says)."""
     from learning.choice import choose_point, deepest_point
     if settings.execution_choice == "deepest":
-        return deepest_point(points, decision, margin=settings.deepest_margin)
+        return deepest_point(points, decision, margin=settings.deepest_margin, rate=rate,
+                             rate_tolerance=settings.rate_tolerance,
+                             without_boundary=settings.deepest_without_boundary)
     weighting = settings.mode_weighting
     return choose_point(points, decision, weights=None if weighting == "none" else weighting)
+
+
+def execution_rate(settings, model, features: np.ndarray) -> np.ndarray | None:
+    """The success rate of the examples near each candidate, when ``execution_point`` uses it
+    (``rate_tolerance`` < 1 and a classifier that gives one), else None."""
+    if settings.execution_choice != "deepest" or settings.rate_tolerance >= 1.0 \
+            or not hasattr(model, "success_rate"):
+        return None
+    return model.success_rate(features, prior=(1.0, 0.0))
 
 
 def boundary_away_from(points: np.ndarray, failed: np.ndarray, decision: np.ndarray,
@@ -118,7 +133,8 @@ class SelectPoint(ExecutiveNode):
                                            capture.points[sorted(state.tried)], decision,
                                            settings.explore_spacing)
             return untried[int(i)], f"try {attempt}: {reason}"
-        i, reason = execution_point(settings, capture.points[untried], decision)
+        rate = execution_rate(settings, model, capture.features[untried])
+        i, reason = execution_point(settings, capture.points[untried], decision, rate)
         return untried[int(i)], reason
 
     def _learning(self, strategy, model, capture, untried, state):
