@@ -83,11 +83,11 @@ class Settings:
     Where to act: ``execution_choice`` — ``"kde"`` (the paper: the density mode of the
     positively classified candidates, weighted as ``mode_weighting`` says: ``"decision"`` or
     ``"none"``, the paper) or ``"deepest"`` (the predicted success farthest from every predicted
-    failure, decision < ``deepest_margin`` counting as failure; ``rate_tolerance`` < 1: only
-    among the predicted successes whose nearby examples succeeded, kernel-weighted, within that
-    much as often as the best's — an outcome partly chance keeps its rate near ½ where the
-    decision value may not; ``deepest_without_boundary`` — ``"mode"`` or ``"largest"``: with
-    every candidate predicted to succeed, their density mode or the largest decision value);
+    failure, decision < ``deepest_margin`` counting as failure; measured and left off:
+    ``rate_tolerance`` < 1 — only among the predicted successes whose nearby examples succeeded,
+    kernel-weighted, within that much as often as the best's; ``deepest_without_boundary`` —
+    ``"mode"``: with every candidate predicted to succeed, their density mode instead of the
+    largest decision value, ``"largest"``);
     ``explore_retry_every`` (0):
     after two misses every such retry tries the boundary away from the misses.
 
@@ -119,8 +119,8 @@ class Settings:
     mode_weighting: str = "decision"
     execution_choice: str = "deepest"
     deepest_margin: float = 0.5
-    rate_tolerance: float = 0.2
-    deepest_without_boundary: str = "mode"
+    rate_tolerance: float = 1.0
+    deepest_without_boundary: str = "largest"
     explore_retry_every: int = 2
     runtime_sigma_scale: float = 0.5
     converged_without_failure: int = 12

@@ -100,9 +100,10 @@ def test_a_text_setting_outside_its_choices_is_a_config_error():
 
 
 def test_execution_point_follows_the_rate_and_boundary_settings():
-    """``rate_tolerance`` 1 ignores the examples' success rate (the plain deepest point); our
-    0.2 keeps to the part of the region where they succeeded; ``deepest_without_boundary``
-    picks the mode or the largest decision when every candidate is predicted to succeed."""
+    """``rate_tolerance`` 1 (the default) ignores the examples' success rate (the plain deepest
+    point); 0.2 keeps to the part of the region where they succeeded; ``deepest_without_boundary``
+    picks the mode or (the default) the largest decision when every candidate is predicted to
+    succeed."""
     from executive.nodes.select import execution_point
     ys, zs = np.meshgrid(np.arange(-0.04, 0.0401, 0.002), np.arange(-0.04, 0.0401, 0.002))
     points = np.c_[np.full(ys.size, 0.6), ys.ravel(), zs.ravel()]
@@ -110,13 +111,13 @@ def test_execution_point_follows_the_rate_and_boundary_settings():
     small = np.hypot(points[:, 1] + 0.022, points[:, 2]) <= 0.012
     decision = np.where(big | small, 1.0, -1.0)
     rate = np.where(small, 0.9, np.where(big, 0.5, 0.2))
-    plain, _ = execution_point(Settings(rate_tolerance=1.0), points, decision, rate)
-    ours, _ = execution_point(Settings(), points, decision, rate)
+    plain, _ = execution_point(Settings(), points, decision, rate)
+    ours, _ = execution_point(Settings(rate_tolerance=0.2), points, decision, rate)
     assert big[plain] and not small[plain]
     assert small[ours]
     everywhere = 0.6 + np.abs(points[:, 1])               # largest at the view's rim
-    mode, _ = execution_point(Settings(), points, everywhere)
-    rim, _ = execution_point(Settings(deepest_without_boundary="largest"), points, everywhere)
+    mode, _ = execution_point(Settings(deepest_without_boundary="mode"), points, everywhere)
+    rim, _ = execution_point(Settings(), points, everywhere)
     assert abs(points[mode, 1]) < 0.02 and rim == int(np.argmax(everywhere))
     assert parse_overrides(["deepest_without_boundary=largest"]) == \
         {"deepest_without_boundary": "largest"}
