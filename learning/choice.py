@@ -96,7 +96,7 @@ def _spanned_coordinates(p: np.ndarray, rel_tol: float = 1e-6) -> np.ndarray:
 
 def deepest_point(points: np.ndarray, decision: np.ndarray, *, tie: float = 0.001,
                   margin: float = 0.0, rate: np.ndarray | None = None,
-                  rate_tolerance: float = 1.0, without_boundary: str = "mode"
+                  rate_tolerance: float = 1.0, without_boundary: str = "largest"
                   ) -> tuple[int, str]:
     """Index of the candidate predicted to succeed that lies farthest from every candidate
     predicted to fail (the centre of the largest empty circle of the success region), and a

@@ -119,17 +119,18 @@ def test_deepest_point_margin_counts_weak_positives_as_failures():
 
 
 def test_deepest_point_without_a_boundary_takes_the_density_mode_or_the_largest_decision():
-    """Every candidate predicted to succeed: by default the densest candidate (they are sampled
-    around where the skill worked), not the largest decision, which lies at the view's rim;
-    ``without_boundary="largest"`` takes that. No predicted success: the largest decision."""
+    """Every candidate predicted to succeed: with ``without_boundary="mode"`` the densest
+    candidate (they are sampled around where the skill worked), not the largest decision, which
+    lies at the view's rim and which the default takes. No predicted success: the largest
+    decision."""
     from learning.choice import deepest_point
     rng = np.random.default_rng(11)
     points = rng.normal(0.0, 0.02, (400, 3))
     decision = 0.6 + np.linalg.norm(points, axis=1) * 20.0     # largest far from the centre
-    i, reason = deepest_point(points, decision)
+    i, reason = deepest_point(points, decision, without_boundary="mode")
     assert np.linalg.norm(points[i]) < 0.012 and "every candidate predicted to succeed" in reason
     assert "density mode" in reason
-    i, reason = deepest_point(points, decision, without_boundary="largest")
+    i, reason = deepest_point(points, decision)
     assert i == int(np.argmax(decision)) and "taking the largest decision value" in reason
     i, reason = deepest_point(points, -decision)
     assert i == int(np.argmax(-decision)) and "no candidate predicted to succeed" in reason
