@@ -87,7 +87,7 @@ class Settings:
     ``rate_tolerance`` < 1 — only among the predicted successes whose nearby examples succeeded,
     kernel-weighted, within that much as often as the best's; ``deepest_without_boundary`` —
     ``"mode"``: with every candidate predicted to succeed, their density mode instead of the
-    largest decision value, ``"largest"``);
+    largest decision value, the default ``"largest"``);
     ``explore_retry_every`` (0):
     after two misses every such retry tries the boundary away from the misses.
 

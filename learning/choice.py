@@ -143,8 +143,9 @@ def deepest_point(points: np.ndarray, decision: np.ndarray, *, tie: float = 0.00
 
 def _likely(rate: np.ndarray | None, tolerance: float, candidates: np.ndarray) -> np.ndarray:
     """Which of ``candidates`` have a ``rate`` within ``tolerance`` of their best (all of them
-    without a rate or with tolerance >= 1)."""
+    without a rate or with tolerance >= 1; a negative tolerance counts as 0, so the best are
+    always kept)."""
     if rate is None or tolerance >= 1.0:
         return np.ones(len(candidates), bool)
     r = np.asarray(rate, dtype=np.float64).reshape(-1)[candidates]
-    return r >= r.max() - tolerance
+    return r >= r.max() - max(float(tolerance), 0.0)

@@ -122,7 +122,14 @@ class BalancedSVM(ClassifierMixin, BaseEstimator):
         self.intercept_ = svc.intercept_
         self._sv_sq_norms = np.einsum("ij,ij->i", self.support_vectors_, self.support_vectors_)
         self.fit_X_, self.fit_positive_, self.fit_weight_ = X_u, pos_u, w_u
+        self._fit_sq_norms = np.einsum("ij,ij->i", X_u, X_u)
         return self
+
+    def _kernel(self, X: np.ndarray, Y: np.ndarray, y_sq_norms: np.ndarray) -> np.ndarray:
+        """The fitted RBF kernel between the rows of ``X`` and of ``Y`` (``y_sq_norms``: the
+        rows' squared norms, kept from the fit); callers hold ``single_blas_thread``."""
+        sq = np.einsum("ij,ij->i", X, X)[:, None] + y_sq_norms[None, :] - 2.0 * X @ Y.T
+        return np.exp(-self.gamma_ * np.maximum(sq, 0.0))
 
     def _gamma_for(self, X: np.ndarray, weight: np.ndarray) -> float:
         if not isinstance(self.gamma, str):
@@ -145,9 +152,7 @@ class BalancedSVM(ClassifierMixin, BaseEstimator):
         X = validate_data(self, X, accept_sparse=False, dtype=np.float64, reset=False)
         # the RBF expansion in numpy: same values as SVC.decision_function, ~10x faster
         with single_blas_thread():
-            sq = np.einsum("ij,ij->i", X, X)[:, None] + self._sv_sq_norms[None, :] \
-                - 2.0 * X @ self.support_vectors_.T
-            kernel = np.exp(-self.gamma_ * np.maximum(sq, 0.0))
+            kernel = self._kernel(X, self.support_vectors_, self._sv_sq_norms)
             return kernel @ self.dual_coef_[0] + self.intercept_[0]
 
     def success_rate(self, X, prior: tuple[float, float] = (1.0, 1.0)) -> np.ndarray:
@@ -162,10 +167,8 @@ class BalancedSVM(ClassifierMixin, BaseEstimator):
         if wins0 < 0 or fails0 < 0 or not wins0 + fails0 > 0:
             raise ValueError(f"prior must be two pseudo-counts >= 0, not both 0; got {prior!r}")
         with single_blas_thread():
-            sq = np.einsum("ij,ij->i", X, X)[:, None] \
-                + np.einsum("ij,ij->i", self.fit_X_, self.fit_X_)[None, :] - 2.0 * X @ self.fit_X_.T
-            kernel = np.exp(-self.gamma_ * np.maximum(sq, 0.0)) * self.fit_weight_[None, :]
-        wins = kernel @ self.fit_positive_.astype(np.float64)
+            kernel = self._kernel(X, self.fit_X_, self._fit_sq_norms) * self.fit_weight_[None, :]
+            wins = kernel @ self.fit_positive_.astype(np.float64)
         return (wins + wins0) / (kernel.sum(axis=1) + wins0 + fails0)
 
     def predict(self, X) -> np.ndarray:

@@ -162,3 +162,13 @@ def test_deepest_point_with_a_rate_keeps_to_where_examples_succeeded_most():
     i, reason = deepest_point(points, decision, rate=rate, rate_tolerance=0.1)
     assert np.linalg.norm(points[i, 1:] - [-0.022, 0.0]) < 0.003
     assert "succeeded most often (0.80–0.80)" in reason
+
+
+def test_deepest_point_with_a_negative_rate_tolerance_keeps_the_best_rated():
+    """A tolerance below 0 counts as 0: the candidates with the best rate stay eligible."""
+    from learning.choice import deepest_point
+    points = _wall_grid()
+    sure = _disk(points, (-0.022, 0.0), 0.012)
+    decision = np.where(sure | _disk(points, (0.015, 0.0), 0.022), 1.0, -1.0)
+    i, _ = deepest_point(points, decision, rate=np.where(sure, 0.8, 0.5), rate_tolerance=-0.5)
+    assert sure[i]
