@@ -33,6 +33,9 @@ class Capture:
     shift: np.ndarray | None = None      # (3,) located − where the pose belief put it
     zone_offset: np.ndarray | None = None    # (3,) map frame: how far the device's safe zone
                                              # moves for this capture (None: it does not)
+    stop_error: np.ndarray | None = None     # (3,) map frame: where the located reference lies
+                                             # from the average of the skill's captures (None:
+                                             # not asked for, not located, too few captures)
 
     @property
     def points(self) -> np.ndarray:

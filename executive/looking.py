@@ -82,7 +82,8 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
                               f"cloud is {nearest:.2f} m from its reference")
     located, score, shift = _locate(store, settings, device, skill, frame, cloud, believed,
                                     handles["rng"])
-    zone_offset = _zone_offset(handles, device, skill, located, score)
+    error = _stop_error(handles, device, skill, located, score)
+    zone_offset = _zone_offset(settings, error)
     region = None
     if request.on_device:
         from perception.device_region import find_device
@@ -128,7 +129,9 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
     space = handles["models"].space
     features = space.transform(raw, geometry, basis)
     return Capture(frame, cloud, centre, np.asarray(indices), raw, features, request.pose_id,
-                   located=located, located_score=score, shift=shift, zone_offset=zone_offset)
+                   located=located, located_score=score, shift=shift, zone_offset=zone_offset,
+                   stop_error=(None if error is None or error[1] < MIN_SIGHTINGS
+                               else error[0]))
 
 
 def device_zone(handles, device: str, zone_offset: np.ndarray | None = None):
@@ -175,16 +178,21 @@ def _not_the_device(handles, device: str, region, handed: np.ndarray,
     return float(gaps.min()) > reach
 
 
-def _zone_offset(handles, device: str, skill: str, located: np.ndarray,
-                 score: float | None) -> np.ndarray | None:
-    """With ``zone_follows_device``: how far (map frame) this capture's located reference,
-    placed in the map by the pose belief, lies from where every capture of the skill placed it
-    on average — the base's localization error at the device, which the safe zone should
-    follow. The sighting is added to the store's running sum. None when the setting is off or
-    the landmark was not found; zero when the offset exceeds ``max_reference_offset`` (a match
-    that far off is not trusted to move the zone)."""
+MIN_SIGHTINGS = 5
+"""Captures of a skill whose located references are averaged before one stop's error is
+judged by them (``repark_shift``)."""
+
+
+def _stop_error(handles, device: str, skill: str, located: np.ndarray,
+                score: float | None) -> tuple[np.ndarray, int] | None:
+    """How far (map frame) this capture's located reference, placed in the map by the pose
+    belief, lies from where every capture of the skill placed it on average — the base's
+    localization error at the device (the errors of many drives average out) — and how many
+    captures that average holds, this one included. The sighting is added to the store's
+    running sum. None when the landmark was not found, or when neither
+    ``zone_follows_device`` nor ``repark_shift`` asks for it."""
     settings, store = handles["settings"], handles["store"]
-    if not settings.zone_follows_device or score is None:
+    if score is None or not (settings.zone_follows_device or settings.repark_shift > 0):
         return None
     pose = handles["robot"].estimated_pose()
     seen = (pose.matrix() @ np.append(np.asarray(located, float), 1.0))[:3]
@@ -192,7 +200,17 @@ def _zone_offset(handles, device: str, skill: str, located: np.ndarray,
     total = np.asarray(before.get("sum", np.zeros(3)), float) + seen
     count = int(np.asarray(before.get("count", 0))) + 1
     store.set_skill_arrays(device, skill, SIGHTINGS, {"sum": total, "count": np.asarray(count)})
-    offset = seen - total / count
+    return seen - total / count, count
+
+
+def _zone_offset(settings, error: tuple[np.ndarray, int] | None) -> np.ndarray | None:
+    """With ``zone_follows_device``: how far (map frame) the safe zone moves for this capture —
+    the stop's error (:func:`_stop_error`). None when the setting is off or the landmark was
+    not found; zero when the error exceeds ``max_reference_offset`` (a match that far off is
+    not trusted to move the zone)."""
+    if not settings.zone_follows_device or error is None:
+        return None
+    offset = error[0]
     if float(np.linalg.norm(offset)) > settings.max_reference_offset:
         return np.zeros(3)
     return offset

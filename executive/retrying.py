@@ -13,18 +13,19 @@ from typing import TYPE_CHECKING
 import py_trees
 from py_trees.behaviours import Failure
 from py_trees.composites import Selector, Sequence as Seq
-from py_trees.decorators import FailureIsSuccess, Retry
+from py_trees.decorators import FailureIsSuccess, Inverter, Retry
 
 from executive.nodes import Act, NavToDevice, Perceive, Record, SelectPoint, Verify
-from executive.nodes.conditions import (MovedTheDevice, NewStopWhenMoved, NotLocated,
-                                        ResolveBelief, StoppedBySafety, WrongStateSuspected)
+from executive.nodes.conditions import (FarFromBelief, MovedTheDevice, NewStopWhenMoved,
+                                        NotLocated, ResolveBelief, StoppedBySafety,
+                                        WrongStateSuspected)
 
 if TYPE_CHECKING:
     from executive.subtrees import BuildEnv
 
-__all__ = ["attempt", "retry_after_failure", "complement_check", "check_belief",
+__all__ = ["attempt", "good_stop", "retry_after_failure", "complement_check", "check_belief",
            "retry_with_belief_check", "BELIEF_STREAK", "BELIEF_CHECK_TRIES",
-           "MOVED_CHECK_STOPS"]
+           "MOVED_CHECK_STOPS", "GOOD_STOP_DRIVES"]
 
 
 def attempt(device: str, skill: str, strategy: str, origin: str = "",
@@ -35,6 +36,36 @@ def attempt(device: str, skill: str, strategy: str, origin: str = "",
         Act(device=device, skill=skill, params=dict(params or {})),
         Record(device=device, skill=skill, origin=origin),
         Verify(device=device, skill=skill)])
+
+
+GOOD_STOP_DRIVES = 3
+"""Drives again, at most, for a stop that left the device far from where the pose belief put
+it (``repark_shift``); after them the try is made from the last stop."""
+
+
+def good_stop(device: str, skill: str, drives: int = GOOD_STOP_DRIVES,
+              if_unseen: str = "failure") -> FailureIsSuccess:
+    """After a capture for ``skill``: while it located the device farther than the settings'
+    ``repark_shift`` from where the pose belief put it, or did not locate it, drive to the
+    device again and capture afresh — at most ``drives`` times; SUCCESS (with the setting off
+    it does nothing). No try is spent: the arm has not moved. A capture from a new stop that
+    does not show the device means driving again; ``if_unseen`` says what the last one does:
+    ``"failure"`` keeps the capture before it for the tries, as the fresh look after a
+    stopped try does (taken from another stop; the zone still guards every motion), a
+    ``"fault"`` stops the run."""
+    def near():
+        return Inverter("near enough", FarFromBelief(device=device, skill=skill))
+
+    def again(k: int):
+        last = k == drives
+        return Seq(f"drive again ({k} of {drives})", memory=True, children=[
+            NavToDevice(device=device),
+            Perceive(device=device, skill=skill, purpose="runtime",
+                     if_unseen=if_unseen if last else "failure"),
+            *([] if last else [near()])])          # the last stop is taken as it is
+    return FailureIsSuccess(f"a stop near where the belief puts {device}", Selector(
+        "near enough, else drive again", memory=True,
+        children=[near(), *(again(k) for k in range(1, drives + 1))]))
 
 
 def retry_after_failure(device: str, skill: str, tries: int, strategy: str = "mode",
@@ -102,10 +133,12 @@ def retry_after_failure(device: str, skill: str, tries: int, strategy: str = "mo
     if repark:
         ways.append(Seq("from a new stop, if the safety limits stopped it", memory=True,
                         children=[StoppedBySafety(device=device, skill=skill),
-                                  NavToDevice(device=device), fresh_look()]))
+                                  NavToDevice(device=device), fresh_look(),
+                                  good_stop(device, skill)]))
         ways.append(Seq("from a new stop, if the capture did not locate the device",
                         memory=True, children=[NotLocated(device=device, skill=skill),
-                                               NavToDevice(device=device), fresh_look()]))
+                                               NavToDevice(device=device), fresh_look(),
+                                               good_stop(device, skill)]))
     one = Selector(f"{skill}, else see why", memory=True, children=[
         one, Seq("after the failed try", memory=True, children=[
             FailureIsSuccess("seen why", Selector("why?", memory=True, children=ways)),

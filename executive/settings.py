@@ -58,6 +58,11 @@ class Settings:
     (False); ``repark_when_unlocated`` (False) drives to the device again and captures afresh
     after an execution try that failed from a capture in which the device's landmark was not
     found (its candidates lay where the pose belief alone put the device);
+    ``repark_shift`` (0, the paper: off; ours 0.04 m) drives to the device again, before an
+    execution try and up to three times, while the capture located the device farther than
+    that (along the floor) from where the skill's captures placed it on average through the
+    pose belief (the stop's error, by which the zone and the reach are off too), or did not
+    locate it at all;
     ``zone_follows_device`` (False) moves the device's safe zone with the base's localization
     error as the device shows it: where this capture's located reference lies (through the pose
     belief, in the map) minus where all captures of the skill put it on average (the errors of
@@ -88,6 +93,11 @@ class Settings:
     kernel-weighted, within that much as often as the best's; ``deepest_without_boundary`` —
     ``"mode"``: with every candidate predicted to succeed, their density mode instead of the
     largest decision value, the default ``"largest"``);
+    ``retry_choice`` — ``"first"`` (a retry chooses as the first try did) or, measured and
+    left off, ``"agreed"`` (a retry after a miss at execution keeps to the predicted successes
+    whose nearby examples succeeded within ``retry_rate_tolerance`` (0: the most often) as
+    often as the best's, and with no boundary in view takes the mode; practice's resets keep
+    the first choice);
     ``explore_retry_every`` (0):
     after two misses every such retry tries the boundary away from the misses.
 
@@ -121,6 +131,8 @@ class Settings:
     deepest_margin: float = 0.5
     rate_tolerance: float = 1.0
     deepest_without_boundary: str = "largest"
+    retry_choice: str = "first"
+    retry_rate_tolerance: float = 0.0
     explore_retry_every: int = 2
     runtime_sigma_scale: float = 0.5
     converged_without_failure: int = 12
@@ -139,6 +151,7 @@ class Settings:
     tour_near_handoff: bool = True
     handoff_reach: float = 0.05
     zone_follows_device: bool = False
+    repark_shift: float = 0.04
     repark_when_stopped: bool = True
     look_again_when_moved: bool = True
     repark_when_moved: bool = True
@@ -241,4 +254,5 @@ def _choices(name: str) -> list[str] | None:
         return list(STOP_RULES)
     return {"execution_choice": ["deepest", "kde"], "mode_weighting": ["decision", "none"],
             "deepest_without_boundary": ["mode", "largest"],
+            "retry_choice": ["first", "agreed"],
             "prior": ["auto", "none"]}.get(name)

@@ -21,7 +21,8 @@ from executive.nodes import (Act, AllPosesConverged, AlreadyDone, Applicable, Ch
 from executive.nodes.conditions import FailingInARow, RefusedInARow, WithinLabels
 from executive.nodes.runlog import LogRun
 from executive.retrying import (BELIEF_CHECK_TRIES, BELIEF_STREAK, attempt, check_belief,
-                                complement_check, retry_after_failure, retry_with_belief_check)
+                                complement_check, good_stop, retry_after_failure,
+                                retry_with_belief_check)
 from executive.nodes.select import LEARNING_STRATEGIES, STRATEGIES
 from homeskills.errors import ConfigError
 from skills.params import REQUIRED, Param, did_you_mean
@@ -255,12 +256,15 @@ def operate(env: BuildEnv, device: str, skill: str, tries: int = 3,
     drive to the device and a fresh capture (``repark_when_stopped``: the zone and the reach
     are placed by where the base believes it stands); a try that failed but moved the device is
     followed by its complement once from a fresh capture, to learn which state it is in, and a
-    fresh capture (``look_again_when_moved``). When every try failed, the belief about the
+    fresh capture (``look_again_when_moved``). With the settings' ``repark_shift`` a stop that
+    left the device farther than that from where the pose belief put it is driven again before
+    a try (:func:`~executive.retrying.good_stop`). When every try failed, the belief about the
     device is checked (:func:`retry_with_belief_check`). Every operation writes one run record
     to the store."""
     act = Seq(f"operate {device}: {skill}", memory=True, children=[
         NavToDevice(device=device),
         Perceive(device=device, skill=skill, purpose="runtime"),
+        good_stop(device, skill),
         retry_with_belief_check(env, device, skill, tries, strategy, params=params,
                                 repark=True, check_when_moved=True)])
     if skip_if_done:

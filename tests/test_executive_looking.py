@@ -134,7 +134,7 @@ def test_the_safe_zone_follows_the_device_by_the_average_of_every_sighting(sessi
         session.robot._reset_belief(pose)
         handles = dict(session.handles(), rng=np.random.default_rng(1))
         handles["settings"] = dataclasses.replace(handles["settings"],
-                                                  zone_follows_device=follow)
+                                                  zone_follows_device=follow, repark_shift=0.0)
         return finish(look(handles, LookRequest(DEVICE, "drawer.open", 40,
                                                 fit_basis=not follow)))
 
@@ -147,6 +147,39 @@ def test_the_safe_zone_follows_the_device_by_the_average_of_every_sighting(sessi
     zone = session.home.devices[DEVICE].safe_zone
     moved = zone.moved(offsets[-1])
     assert np.allclose(np.asarray(moved.center) - zone.center, offsets[-1])
+
+
+def test_a_stop_error_is_judged_only_once_the_skill_has_a_few_sightings(session):
+    """With ``repark_shift`` (and the zone not following) each capture estimates the stop's
+    error as where it located the device minus the average of every sighting, once that
+    average holds ``MIN_SIGHTINGS`` captures; before that, and without the setting, there is
+    no estimate. The zone stays where the belief puts it."""
+    import dataclasses
+    from executive.looking import MIN_SIGHTINGS
+    _register(session)
+    world, stop = session.world, session.home.tour_stop(DEVICE)
+    world.set_device_state(DEVICE, open=0.0)
+    pose = stop.parking_pose
+    side = np.array([-np.sin(pose.theta), np.cos(pose.theta)])
+
+    def look_from(sideways: float, limit: float = 0.04, first: bool = False):
+        world.place_robot(Pose2D(pose.x + side[0] * sideways, pose.y + side[1] * sideways,
+                                 pose.theta))
+        session.robot._reset_belief(pose)
+        handles = dict(session.handles(), rng=np.random.default_rng(1))
+        handles["settings"] = dataclasses.replace(handles["settings"], repark_shift=limit)
+        return finish(look(handles, LookRequest(DEVICE, "drawer.open", 40, fit_basis=first)))
+
+    assert look_from(0.0, limit=0.0, first=True).stop_error is None
+    sideways = (0.0, 0.03, -0.03, 0.0, 0.06)
+    assert MIN_SIGHTINGS == len(sideways)
+    captures = [look_from(s) for s in sideways]
+    assert all(c.stop_error is None and c.zone_offset is None for c in captures[:-1])
+    # the last stop is 6 cm to the side; the average of the five sightings 1.2 cm
+    expected = -(0.06 - np.mean(sideways)) * np.append(side, 0.0)
+    assert np.linalg.norm(captures[-1].stop_error - expected) < 0.006, \
+        (captures[-1].stop_error, expected)
+    assert captures[-1].zone_offset is None
 
 
 def test_the_tour_samples_near_the_handed_over_point_when_nothing_is_found_where_located(

@@ -45,6 +45,18 @@ def _toured(tmp_path, skills):
     return handles, env
 
 
+def _toured_first_try_misses(tmp_path):
+    """:func:`_toured` with a pair whose first execution after the tour misses; (handles, env,
+    the executions since the tour)."""
+    from skills.api import Outcome
+    on, off = scripted_pair(lambda p: p[2] > 1.0)
+    runs = []
+    missed = _first_run_returns(on, lambda point: Outcome(False, None, "scripted: missed"), runs)
+    handles, env = _toured(tmp_path, (missed, off))
+    runs.clear()
+    return handles, env, runs
+
+
 def _operate_with(handles, env, **settings):
     """operate ON (3 tries) with these settings changed, asserting it succeeded; the run's
     context and tracer."""
@@ -302,13 +314,8 @@ def test_a_failed_try_from_a_capture_that_did_not_locate_the_device_drives_again
     the device again and capture afresh before the next try; with ``repark_when_unlocated``
     off the next try comes from the same capture."""
     import executive.looking as looking
-    from skills.api import Outcome
-    on, off = scripted_pair(lambda p: p[2] > 1.0)
-    runs = []
-    missed = _first_run_returns(on, lambda point: Outcome(False, None, "scripted: missed"), runs)
-    handles, env = _toured(tmp_path, (missed, off))
+    handles, env, runs = _toured_first_try_misses(tmp_path)
     try:
-        runs.clear()
         located, scores = looking._locate, []
 
         def first_look_unlocated(*args, **kwargs):
@@ -317,7 +324,7 @@ def test_a_failed_try_from_a_capture_that_did_not_locate_the_device_drives_again
             return (reference, None, shift) if len(scores) == 1 else (reference, score, shift)
 
         monkeypatch.setattr(looking, "_locate", first_look_unlocated)
-        _, tracer = _operate_with(handles, env, repark_when_unlocated=repark)
+        _, tracer = _operate_with(handles, env, repark_when_unlocated=repark, repark_shift=0.0)
         assert scores[0] is not None      # the landmark was there: only this test hid it
         navigations = _succeeded(tracer, "nav_to_device")
         not_located = _succeeded(tracer, "not_located")
@@ -327,5 +334,80 @@ def test_a_failed_try_from_a_capture_that_did_not_locate_the_device_drives_again
             assert (navigations, not_located) == (2, 1) and frames[0] != frames[1]
         else:
             assert (navigations, not_located) == (1, 0) and frames[0] == frames[1]
+    finally:
+        handles["store"].close()
+
+
+@pytest.mark.parametrize("far_looks, limit, drives", [(1, 0.04, 2), (9, 0.04, 4), (9, 0.0, 1)])
+def test_a_stop_far_from_the_belief_is_driven_again_before_the_try(
+        tmp_path, monkeypatch, far_looks, limit, drives):
+    """operate with ``repark_shift``: while the capture locates the device farther than that
+    from where the skill's captures placed it on average, the robot drives to the device again
+    and captures afresh before it tries — at most three times more, then it tries from the
+    last stop; no try is spent on it. Off (0), the first stop is used whatever it shows."""
+    import executive.looking as looking
+    on, off = scripted_pair(lambda p: p[2] > 1.0)
+    handles, env = _toured(tmp_path, (on, off))
+    try:
+        estimated, looks = looking._stop_error, []
+
+        def first_looks_far_off(*args, **kwargs):
+            error = estimated(*args, **kwargs)
+            looks.append(error)
+            if error is not None and len(looks) <= far_looks:
+                return np.array([0.05, 0.02, 0.0]), looking.MIN_SIGHTINGS
+            return error
+
+        monkeypatch.setattr(looking, "_stop_error", first_looks_far_off)
+        context, tracer = _operate_with(handles, env, repark_shift=limit)
+        assert (limit == 0) == all(error is None for error in looks)
+        assert _succeeded(tracer, "nav_to_device") == drives and len(looks) == drives
+        frames = {e.frame_id for e in handles["store"].examples(DEVICE, ON, origin="runtime")}
+        assert frames == {context.state(DEVICE, ON).capture.frame.frame_id}   # no try before
+    finally:
+        handles["store"].close()
+
+
+@pytest.mark.parametrize("choice", ["first", "agreed"])
+def test_a_retry_after_a_miss_chooses_as_retry_choice_says(tmp_path, choice):
+    """operate: the first try chooses the deepest point as always; the retry after its miss,
+    with ``retry_choice="agreed"``, keeps to where the examples agree (and says so); with
+    ``"first"`` it chooses as the first try did."""
+    handles, env, runs = _toured_first_try_misses(tmp_path)
+    try:
+        _, tracer = _operate_with(handles, env, retry_choice=choice, retry_rate_tolerance=0.0)
+        reasons = [e["message"] for e in tracer.events if e["status"] == "SUCCESS"
+                   and e["node"].rsplit("/", 1)[-1].startswith("select_point")]
+        assert len(runs) == 2 and len(reasons) == 2
+        assert "after a miss" not in reasons[0]
+        assert ("after a miss, where the examples agree" in reasons[1]) == (choice == "agreed")
+    finally:
+        handles["store"].close()
+
+
+@pytest.mark.parametrize("limit, drives", [(0.04, 2), (0.0, 1)])
+def test_a_stop_whose_capture_did_not_locate_the_device_is_driven_again_before_the_try(
+        tmp_path, monkeypatch, limit, drives):
+    """operate with ``repark_shift``: a first capture that did not find the device's landmark
+    (its candidates lie where the pose belief alone puts the device) is taken again from a new
+    stop before any try; off (0), the tries come from it (``repark_when_unlocated`` off, which
+    would drive again only after a failed try)."""
+    import executive.looking as looking
+    on, off = scripted_pair(lambda p: p[2] > 1.0)
+    handles, env = _toured(tmp_path, (on, off))
+    try:
+        located, looks = looking._locate, []
+
+        def first_look_unlocated(*args, **kwargs):
+            reference, score, shift = located(*args, **kwargs)
+            looks.append(score)
+            return (reference, None, shift) if len(looks) == 1 else (reference, score, shift)
+
+        monkeypatch.setattr(looking, "_locate", first_look_unlocated)
+        context, tracer = _operate_with(handles, env, repark_shift=limit,
+                                        repark_when_unlocated=False)
+        assert _succeeded(tracer, "nav_to_device") == drives and len(looks) == drives
+        frames = {e.frame_id for e in handles["store"].examples(DEVICE, ON, origin="runtime")}
+        assert frames == {context.state(DEVICE, ON).capture.frame.frame_id}
     finally:
         handles["store"].close()

@@ -103,7 +103,7 @@ def test_execution_point_follows_the_rate_and_boundary_settings():
     """``rate_tolerance`` 1 (the default) ignores the examples' success rate (the plain deepest
     point); 0.2 keeps to the part of the region where they succeeded; ``deepest_without_boundary``
     picks the mode or (the default) the largest decision when every candidate is predicted to
-    succeed."""
+    succeed. ``retry_choice="agreed"`` does both for a retry only."""
     from executive.nodes.select import execution_point
     ys, zs = np.meshgrid(np.arange(-0.04, 0.0401, 0.002), np.arange(-0.04, 0.0401, 0.002))
     points = np.c_[np.full(ys.size, 0.6), ys.ravel(), zs.ravel()]
@@ -116,10 +116,19 @@ def test_execution_point_follows_the_rate_and_boundary_settings():
     assert big[plain] and not small[plain]
     assert small[ours]
     everywhere = 0.6 + np.abs(points[:, 1])               # largest at the view's rim
+    agreed = Settings(retry_choice="agreed", retry_rate_tolerance=0.2)
+    assert execution_point(agreed, points, decision, rate)[0] == plain        # a first try
+    assert small[execution_point(agreed, points, decision, rate, retry=True)[0]]
+    assert execution_point(Settings(retry_choice="first"), points, decision, rate,
+                           retry=True)[0] == plain
     mode, _ = execution_point(Settings(deepest_without_boundary="mode"), points, everywhere)
     rim, _ = execution_point(Settings(), points, everywhere)
     assert abs(points[mode, 1]) < 0.02 and rim == int(np.argmax(everywhere))
+    assert execution_point(agreed, points, everywhere, retry=True)[0] == mode
     assert parse_overrides(["deepest_without_boundary=largest"]) == \
         {"deepest_without_boundary": "largest"}
     with pytest.raises(ConfigError, match="must be one of mode, largest"):
         parse_overrides(["deepest_without_boundary=rim"])
+    assert parse_overrides(["retry_choice=agreed"]) == {"retry_choice": "agreed"}
+    with pytest.raises(ConfigError, match="retry_choice must be one of first, agreed"):
+        parse_overrides(["retry_choice=best"])

@@ -186,6 +186,7 @@ def test_retry_after_failure_records_and_reselects_from_the_same_capture(session
     assert not np.allclose(runtime[0].point, runtime[1].point)     # a new point the second time
     assert [k for k in leaf_order(tracer) if k.isidentifier()] == [
                                   "nav_to_device", "perceive",
+                                  "far_from_belief",        # repark_shift is off
                                   "select_point", "act", "record", "verify",
                                   "moved_the_device",       # an ordinary miss: no check
                                   "stopped_by_safety",      # nor a new stop

@@ -11,7 +11,7 @@ from skills.params import REQUIRED, Param
 
 __all__ = ["Converged", "Labelled", "Applicable", "AllPosesConverged", "WrongStateSuspected",
            "ResolveBelief", "FailingInARow", "RefusedInARow", "StoppedBySafety", "MovedTheDevice",
-           "NewStopWhenMoved", "NotLocated", "WithinLabels",
+           "NewStopWhenMoved", "NotLocated", "FarFromBelief", "WithinLabels",
            "last_success", "suspicious_streak"]
 
 
@@ -206,6 +206,41 @@ class NotLocated(_LastTryFailed):
 
     def _which(self, state) -> bool:
         return state.capture is not None and state.capture.located_score is None
+
+
+class FarFromBelief(ExecutiveNode):
+    """SUCCESS when the skill's capture located the device farther than the settings'
+    ``repark_shift`` (metres, along the floor) from where the skill's captures, through the
+    pose belief, placed it on average — the base stopped that far off, and the safe zone and
+    the reach, placed by the belief, are off by as much — or did not locate it at all (its
+    candidates lie where the belief alone puts the device); FAILURE when it is nearer, before
+    the skill has a few captures, or when the setting is 0."""
+
+    kind = "far_from_belief"
+    summary = ("SUCCESS when the capture located the device far from where the pose belief put "
+               "it, or not at all.")
+    parameters = (
+        Param("device", str, REQUIRED, "device name"),
+        Param("skill", str, REQUIRED, "skill whose capture is read"),
+    )
+
+    def step(self) -> Status:
+        limit = float(self.handles["settings"].repark_shift)
+        if limit <= 0:
+            return self.fail("repark_shift is off")
+        capture = self.context.state(self.config["device"], self.config["skill"]).capture
+        if capture is None:
+            return self.fail("no capture")
+        if capture.located_score is None:
+            return self.succeed("the capture did not locate the device")
+        if capture.stop_error is None:
+            return self.fail("no estimate of the stop's error yet (too few captures)")
+        off = float(np.linalg.norm(np.asarray(capture.stop_error, float)[:2]))
+        if off > limit:
+            return self.succeed(f"the device is {off * 100:.1f} cm from where the pose belief "
+                                f"puts it on average (more than {limit * 100:.1f} cm)")
+        return self.fail(f"the device is {off * 100:.1f} cm from where the pose belief puts "
+                         f"it on average")
 
 
 class WithinLabels(ExecutiveNode):

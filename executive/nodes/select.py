@@ -16,26 +16,35 @@ STRATEGIES = StrategyChoices("mode")
 """What a ``strategy`` parameter accepts: a query strategy, or ``mode`` (execution)."""
 
 
+def _deepest_options(settings, retry: bool) -> tuple[float, str]:
+    """(rate tolerance, what to take with no boundary in view) for a first try or, with the
+    settings' ``retry_choice="agreed"``, for a retry after a miss."""
+    if retry and settings.retry_choice == "agreed":
+        return settings.retry_rate_tolerance, "mode"
+    return settings.rate_tolerance, settings.deepest_without_boundary
+
+
 def execution_point(settings, points: np.ndarray, decision: np.ndarray,
-                    rate: np.ndarray | None = None) -> tuple[int, str]:
+                    rate: np.ndarray | None = None, retry: bool = False) -> tuple[int, str]:
     """Where to act during execution, among candidates with these ``decision`` values: the
     deepest point of the predicted success region (``execution_choice="deepest"``; with
     ``rate``, among the candidates whose examples succeeded most often, ``rate_tolerance``) or
     the paper's density mode of the positives (``"kde"``, weighted as ``mode_weighting``
-    says)."""
+    says). ``retry``: the trial's earlier try missed (``retry_choice``)."""
     from learning.choice import choose_point, deepest_point
     if settings.execution_choice == "deepest":
+        tolerance, without_boundary = _deepest_options(settings, retry)
         return deepest_point(points, decision, margin=settings.deepest_margin, rate=rate,
-                             rate_tolerance=settings.rate_tolerance,
-                             without_boundary=settings.deepest_without_boundary)
+                             rate_tolerance=tolerance, without_boundary=without_boundary)
     weighting = settings.mode_weighting
     return choose_point(points, decision, weights=None if weighting == "none" else weighting)
 
 
-def execution_rate(settings, model, features: np.ndarray) -> np.ndarray | None:
+def execution_rate(settings, model, features: np.ndarray,
+                   retry: bool = False) -> np.ndarray | None:
     """The success rate of the examples near each candidate, when ``execution_point`` uses it
-    (``rate_tolerance`` < 1 and a classifier that gives one), else None."""
-    if settings.execution_choice != "deepest" or settings.rate_tolerance >= 1.0 \
+    (a rate tolerance < 1 and a classifier that gives one), else None."""
+    if settings.execution_choice != "deepest" or _deepest_options(settings, retry)[0] >= 1.0 \
             or not hasattr(model, "success_rate"):
         return None
     return model.success_rate(features, prior=(1.0, 0.0))
@@ -133,8 +142,15 @@ class SelectPoint(ExecutiveNode):
                                            capture.points[sorted(state.tried)], decision,
                                            settings.explore_spacing)
             return untried[int(i)], f"try {attempt}: {reason}"
-        rate = execution_rate(settings, model, capture.features[untried])
-        i, reason = execution_point(settings, capture.points[untried], decision, rate)
+        # execution only (practice's resets keep the first choice): a miss earlier in this
+        # tree run (a trial), from this capture or an earlier one
+        retry = self.context.origin == "runtime" and state is not None and (
+            state.tries > 0 or (state.last_outcome is not None
+                                and not state.last_outcome.success))
+        rate = execution_rate(settings, model, capture.features[untried], retry)
+        i, reason = execution_point(settings, capture.points[untried], decision, rate, retry)
+        if retry and settings.retry_choice == "agreed" and settings.execution_choice == "deepest":
+            reason = f"after a miss, where the examples agree: {reason}"
         return untried[int(i)], reason
 
     def _learning(self, strategy, model, capture, untried, state):
