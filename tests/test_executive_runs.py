@@ -57,6 +57,21 @@ def _toured_first_try_misses(tmp_path):
     return handles, env, runs
 
 
+def _hide_the_first_landmark(monkeypatch) -> list:
+    """Make the first capture from now on not find the device's landmark; the list receives
+    every capture's real match score."""
+    import executive.looking as looking
+    located, scores = looking._locate, []
+
+    def first_look_unlocated(*args, **kwargs):
+        reference, score, shift = located(*args, **kwargs)
+        scores.append(score)
+        return (reference, None, shift) if len(scores) == 1 else (reference, score, shift)
+
+    monkeypatch.setattr(looking, "_locate", first_look_unlocated)
+    return scores
+
+
 def _operate_with(handles, env, **settings):
     """operate ON (3 tries) with these settings changed, asserting it succeeded; the run's
     context and tracer."""
@@ -313,17 +328,9 @@ def test_a_failed_try_from_a_capture_that_did_not_locate_the_device_drives_again
     (the candidates lay where the pose belief alone put the device) makes the robot drive to
     the device again and capture afresh before the next try; with ``repark_when_unlocated``
     off the next try comes from the same capture."""
-    import executive.looking as looking
     handles, env, runs = _toured_first_try_misses(tmp_path)
     try:
-        located, scores = looking._locate, []
-
-        def first_look_unlocated(*args, **kwargs):
-            reference, score, shift = located(*args, **kwargs)
-            scores.append(score)
-            return (reference, None, shift) if len(scores) == 1 else (reference, score, shift)
-
-        monkeypatch.setattr(looking, "_locate", first_look_unlocated)
+        scores = _hide_the_first_landmark(monkeypatch)
         _, tracer = _operate_with(handles, env, repark_when_unlocated=repark, repark_shift=0.0)
         assert scores[0] is not None      # the landmark was there: only this test hid it
         navigations = _succeeded(tracer, "nav_to_device")
@@ -392,18 +399,10 @@ def test_a_stop_whose_capture_did_not_locate_the_device_is_driven_again_before_t
     (its candidates lie where the pose belief alone puts the device) is taken again from a new
     stop before any try; off (0), the tries come from it (``repark_when_unlocated`` off, which
     would drive again only after a failed try)."""
-    import executive.looking as looking
     on, off = scripted_pair(lambda p: p[2] > 1.0)
     handles, env = _toured(tmp_path, (on, off))
     try:
-        located, looks = looking._locate, []
-
-        def first_look_unlocated(*args, **kwargs):
-            reference, score, shift = located(*args, **kwargs)
-            looks.append(score)
-            return (reference, None, shift) if len(looks) == 1 else (reference, score, shift)
-
-        monkeypatch.setattr(looking, "_locate", first_look_unlocated)
+        looks = _hide_the_first_landmark(monkeypatch)
         context, tracer = _operate_with(handles, env, repark_shift=limit,
                                         repark_when_unlocated=False)
         assert _succeeded(tracer, "nav_to_device") == drives and len(looks) == drives
