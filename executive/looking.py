@@ -199,7 +199,8 @@ def _stop_error(handles, device: str, skill: str, located: np.ndarray,
     before = store.skill_arrays(device, skill, SIGHTINGS)
     total = np.asarray(before.get("sum", np.zeros(3)), float) + seen
     count = int(np.asarray(before.get("count", 0))) + 1
-    store.set_skill_arrays(device, skill, SIGHTINGS, {"sum": total, "count": np.asarray(count)})
+    store.set_skill_arrays(device, skill, SIGHTINGS, {"sum": total, "count": np.asarray(count)},
+                           refit=False)
     return seen - total / count, count
 
 

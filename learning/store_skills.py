@@ -61,9 +61,11 @@ class SkillQueries:
                            version, updated)
 
     def set_skill_arrays(self, device: str, skill: str, group: str,
-                         arrays: Mapping[str, np.ndarray]) -> None:
+                         arrays: Mapping[str, np.ndarray], *, refit: bool = True) -> None:
         """Store named arrays of (device, skill) under ``group`` (e.g. its landmark), replacing
-        that group's previous arrays; the skill record's version goes up."""
+        that group's previous arrays; the skill record's version goes up (its classifiers are
+        refitted) unless ``refit`` is False — for arrays no classifier learns from, written at
+        every capture (where the device was seen)."""
         if not group or "." in group:
             raise StoreError(f"an array group is a non-empty name without dots; got {group!r}")
         rows = [(device, skill, f"{group}.{k}", npy_bytes(np.asarray(v)))
@@ -75,8 +77,9 @@ class SkillQueries:
             conn.execute("DELETE FROM skill_arrays WHERE device = ? AND skill = ? AND "
                          "substr(name, 1, ?) = ?", (device, skill, len(group) + 1, f"{group}."))
             conn.executemany("INSERT INTO skill_arrays VALUES (?,?,?,?)", rows)
-            conn.execute("UPDATE skills SET version = version + 1, updated = ? "
-                         "WHERE device = ? AND skill = ?", (time.time(), device, skill))
+            if refit:
+                conn.execute("UPDATE skills SET version = version + 1, updated = ? "
+                             "WHERE device = ? AND skill = ?", (time.time(), device, skill))
 
         self._write(upsert)
 

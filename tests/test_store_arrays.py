@@ -66,6 +66,17 @@ def test_storing_a_group_bumps_the_skill_version(tmp_path):
         assert before[3] < middle[3] < store.state_key("sw", "up")[3]
 
 
+def test_a_group_stored_without_refit_keeps_the_skill_version(tmp_path):
+    """Arrays no classifier learns from (the sightings written at every capture) are stored
+    without changing the state key, so nothing is refitted for them."""
+    with DeviceStore.open(tmp_path / "s.db") as store:
+        store.set_skill_arrays("sw", "up", "landmark", {"a": np.ones(1)})
+        before = store.state_key("sw", "up")
+        store.set_skill_arrays("sw", "up", "sightings", {"count": np.asarray(3)}, refit=False)
+        assert store.state_key("sw", "up") == before
+        assert int(store.skill_arrays("sw", "up", "sightings")["count"]) == 3
+
+
 def test_a_group_name_must_be_plain(tmp_path):
     """An empty group name or one with a dot is a StoreError."""
     with DeviceStore.open(tmp_path / "s.db") as store:
