@@ -80,8 +80,9 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
     if nearest > 2 * settings.max_reference_offset:     # no landmark search can help
         raise PerceptionError(f"device '{device}' is out of view: the nearest point of the "
                               f"cloud is {nearest:.2f} m from its reference")
+    landmark: dict = {}             # a first capture's landmark, stored once the capture is good
     located, score, shift = _locate(store, settings, device, skill, frame, cloud, believed,
-                                    handles["rng"])
+                                    handles["rng"], landmark)
     error = _stop_error(handles, device, skill, located, score)
     zone_offset = _zone_offset(settings, error)
     region = None
@@ -122,6 +123,8 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
         where = " inside its safe zone" if in_zone is not None else ""
         raise PerceptionError(f"only {len(indices)} candidate point(s) near the reference "
                               f"of '{device}'{where}")
+    if landmark:        # not before: a capture that missed the device must not become its view
+        store.set_skill_arrays(device, skill, LANDMARK, landmark)
     raw = np.asarray(_extractor(store, settings, device, skill, frame)
                      .compute(frame.rgb, cloud.pixels[indices]))
     basis = _basis(handles, request, raw, frame)
@@ -235,12 +238,13 @@ def _in_view(cloud, tries: list[tuple[np.ndarray, Any]], limit: float, device: s
 
 
 def _locate(store, settings, device: str, skill: str, frame, cloud, believed: np.ndarray,
-            rng) -> tuple[np.ndarray, float | None, np.ndarray]:
+            rng, new_landmark: dict | None = None) -> tuple[np.ndarray, float | None, np.ndarray]:
     """The device's reference in this capture — the centre of the device's region in the
     capture its landmark was cut from — found from the skill's landmark, or from the belief;
     its correlation score (None: not found); and how far from where the pose belief put it the
     device was found. A skill without a landmark gets one cut from this capture (its first),
-    around the device's region nearest the hint."""
+    around the device's region nearest the hint — stored now, or put in ``new_landmark`` for the
+    caller to store once the capture turned out to show the device."""
     if not settings.localize:
         return believed, None, np.zeros(3)
     from perception.landmark import Landmark, locate
@@ -255,8 +259,11 @@ def _locate(store, settings, device: str, skill: str, frame, cloud, believed: np
             landmark = Landmark.from_frame(frame, believed + offset)
         except PerceptionError:
             landmark, offset = Landmark.from_frame(frame, believed), np.zeros(3)
-        store.set_skill_arrays(device, skill, LANDMARK, {
-            **landmark.to_arrays(), "offset": offset, "anchor": np.zeros(3)})
+        arrays = {**landmark.to_arrays(), "offset": offset, "anchor": np.zeros(3)}
+        if new_landmark is None:
+            store.set_skill_arrays(device, skill, LANDMARK, arrays)
+        else:
+            new_landmark.update(arrays)
         return believed + offset, 1.0, np.zeros(3)
     # offset: from the hint to the landmark's reference; anchor: from there to the device's
     # region centre (landmarks of older stores were cut at the hint: offset 0)

@@ -110,7 +110,8 @@ class Settings:
     drawer's handle lies says little about another's (BENCHMARKS.md, the priors table).
 
     Lifelong: a runtime label down-weights older labels it contradicts within
-    ``supersede_radius`` m by ``supersede_factor`` (paper: radius 0, off); ``forget_radius``
+    ``supersede_radius`` m by ``supersede_factor`` (0.05; 0.2 before session 12; paper:
+    radius 0, off); ``forget_radius``
     (> ``supersede_radius``) down-weights every older label within it, of either class; the
     centre of the next search weighs the successes the same way; ``drift_radius`` (paper: 0,
     off; ours 0.03 m) looks for one vector, up to that long, by which the older examples moved
@@ -167,7 +168,7 @@ class Settings:
     prior_stores: tuple = ()
     prior_kinds: tuple = ("rocker", "toggle")
     supersede_radius: float = 0.015
-    supersede_factor: float = 0.2
+    supersede_factor: float = 0.05
     forget_radius: float = 0.0
     drift_radius: float = 0.03
     training_window: int = 400

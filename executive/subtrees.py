@@ -148,6 +148,8 @@ def training(env: BuildEnv, device: str, max_visits: int = 100, labels: int = 6,
 
 TOUR_BELIEF_STREAK = 5
 """Failures in a row of the tour's complement after which the first skill is tried once."""
+TOUR_LOOKS = 3
+"""Stops the tour drives to, at most, until its first capture shows the device."""
 TOUR_REPARK_STREAK = 20
 """Failures in a row of the tour's complement — or targets refused in a row — after which the
 robot drives to the parking pose again: the base stops somewhere else each time, and one bad
@@ -175,6 +177,9 @@ def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.0
     one stop), the robot drives to the parking pose again (a stop from which the arm cannot get
     around the open drawer is not the device's fault either), and a device with ``max_labels``
     labels stops the tour with a fault that says so: every label is an arm motion.
+
+    A first capture that does not show the device (the base stopped too far off) is taken
+    again from a new stop, up to :data:`TOUR_LOOKS` stops; no landmark or basis comes from it.
 
     Both skills sample on the device's region (the settings' ``tour_on_device``) found around
     the located reference — around the point the other skill handed over when that region lies
@@ -236,10 +241,18 @@ def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.0
             swap()]),
         Labelled(device=device, skill=first),
         Labelled(device=device, skill=second, negatives=0)])
+    def first_look(unseen: str) -> Seq:
+        return Seq("drive and look", memory=True, children=[
+            NavToDevice(device=device),
+            Perceive(device=device, skill=first, sigma=sigma, fit_basis=True, purpose="tour",
+                     if_unseen=unseen)])
+
+    # a stop from which the camera does not see the device (a base that localizes badly) is
+    # not the device's fault: drive again, up to TOUR_LOOKS stops, the last one's miss a fault
     return Seq(f"tour {device}", memory=True, children=[
         RegisterDevice(device=device),
-        NavToDevice(device=device),
-        Perceive(device=device, skill=first, sigma=sigma, fit_basis=True, purpose="tour"),
+        Selector(f"seen within {TOUR_LOOKS} stops", memory=True, children=[
+            *(first_look("failure") for _ in range(TOUR_LOOKS - 1)), first_look("fault")]),
         Retry(f"until both labels (≤{max_attempts})", one, num_failures=max_attempts)])
 
 

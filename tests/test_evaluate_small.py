@@ -79,6 +79,12 @@ def test_report_folder_has_the_pictures_and_a_summary(small_run):
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 2000
     summary = json.loads((small_run / "summary.json").read_text())
     assert summary["methods"]["active"]["trials"] == 2 and summary["skills"] == 2
+    # what the numbers were computed with, so a reader can tell whether theirs should match
+    env = summary["environment"]
+    import numpy
+    import pybullet  # noqa: F401
+    assert env["numpy"] == numpy.__version__ and "pybullet" in env and env["processor"]
+    assert f"numpy {numpy.__version__}" in report and "Built with Python" in report
 
 
 def test_random_baseline_got_exactly_the_active_label_budget(small_run):

@@ -202,6 +202,40 @@ def test_a_tour_that_keeps_refusing_drives_to_the_parking_pose_again(handles):
     assert sum(handles["store"].counts(DEVICE, ON)) == 0
 
 
+@pytest.mark.parametrize("unseen", [1, 3])
+def test_a_tour_whose_first_capture_misses_the_device_drives_again(handles, monkeypatch,
+                                                                    unseen):
+    """A first capture that does not show the device (a stop too far off) stores no landmark
+    cut from it, and the tour drives to the device again, up to TOUR_LOOKS stops; a device
+    unseen from all of them stops the tour with the capture's reason."""
+    import executive.looking as looking
+    from executive.subtrees import TOUR_LOOKS
+    from executive.tracing import Tracer
+    from perception.errors import PerceptionError
+    in_view, stored = looking._in_view, []
+
+    def first_captures_unseen(*args, **kwargs):
+        if len(stored) < unseen:
+            stored.append(handles["store"].skill_arrays(DEVICE, ON, looking.LANDMARK))
+            raise PerceptionError(f"device '{DEVICE}' is out of view (scripted)")
+        return in_view(*args, **kwargs)
+
+    monkeypatch.setattr(looking, "_in_view", first_captures_unseen)
+    env = BuildEnv(handles["home"], handles["registry"])
+    tracer = Tracer()
+    result = run_tree(tour(env, DEVICE), context=Context(origin="tour"), tracer=tracer,
+                      **handles)
+    finished = [e["node"].rsplit("/", 1)[-1] for e in tracer.events if e["status"] == "SUCCESS"]
+    assert stored and all(arrays == {} for arrays in stored)
+    if unseen < TOUR_LOOKS:
+        assert result.ok and sum(n.startswith("nav_to_device") for n in finished) == unseen + 1
+        assert handles["store"].skill_arrays(DEVICE, ON, looking.LANDMARK)
+    else:
+        assert result.fault and "out of view (scripted)" in result.fault
+        assert sum(n.startswith("nav_to_device") for n in finished) == TOUR_LOOKS
+        assert sum(handles["store"].counts(DEVICE, ON)) == 0
+
+
 @pytest.mark.parametrize("repark", [True, False])
 def test_a_try_the_safety_limits_stopped_is_tried_again_from_a_new_stop(handles, repark):
     """operate: a try refused before any motion (here: a safe zone nowhere near the device)

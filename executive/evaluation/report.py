@@ -159,7 +159,10 @@ def write_report(out: str | Path, results: list[dict] | None = None, *, command:
               f"{cfg.get('candidates_practice')}/{cfg.get('candidates_runtime')}, ≤ "
               f"{cfg.get('labels_per_visit')} labels per visit, ≤ {cfg.get('max_visits')} "
               f"visits, ≤ {max_tries} tries per trial, seed {cfg.get('seed')}."
-              + (f" Wall time {wall_s:.0f} s." if wall_s else ""), "",
+              + (f" Wall time {wall_s:.0f} s." if wall_s else ""),
+              f"Built with {_environment_line(environment())} — the same seed gives the same "
+              f"numbers with the same libraries on the same kind of processor; another "
+              f"processor or library release can round differently and move them.", "",
               "Each test trial starts at a random practice pose (seeded per trial, the same for "
               "every method), drives to the device and operates it; the data a trial recorded "
               "is discarded before the next. 'verdict ≠ true state' counts trials where the "
@@ -210,6 +213,41 @@ def write_report(out: str | Path, results: list[dict] | None = None, *, command:
                                             "adaptation_s", "total_s")) + " |")
     path = out / "report.md"
     path.write_text("\n".join(lines) + "\n")
-    (out / "summary.json").write_text(json.dumps(summary | {"wall_s": wall_s,
-                                                            "command": command}, indent=1))
+    (out / "summary.json").write_text(json.dumps(summary | {
+        "wall_s": wall_s, "command": command, "environment": environment()}, indent=1))
     return path
+
+
+PACKAGES = ("numpy", "scipy", "scikit-learn", "pybullet", "opencv-python-headless",
+            "open3d-cpu", "open3d", "py_trees")
+
+
+def environment() -> dict[str, str]:
+    """What the numbers were computed with: Python, the numerical packages that are installed,
+    and the processor."""
+    import platform
+    from importlib.metadata import PackageNotFoundError, version
+    found = {"python": platform.python_version()}
+    for name in PACKAGES:
+        try:
+            found[name] = version(name)
+        except PackageNotFoundError:
+            pass
+    found["processor"] = _processor() or platform.machine()
+    return found
+
+
+def _processor() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    import platform
+    return platform.processor()
+
+
+def _environment_line(env: dict[str, str]) -> str:
+    parts = [f"{k} {v}" for k, v in env.items() if k not in ("python", "processor")]
+    return f"Python {env['python']} ({', '.join(parts)}) on {env['processor']}"
