@@ -241,6 +241,7 @@ def tour(env: BuildEnv, device: str, max_attempts: int = 100, sigma: float = 0.0
             swap()]),
         Labelled(device=device, skill=first),
         Labelled(device=device, skill=second, negatives=0)])
+
     def first_look(unseen: str) -> Seq:
         return Seq("drive and look", memory=True, children=[
             NavToDevice(device=device),
