@@ -23,7 +23,8 @@ import py_trees
 
 from executive.decisions import decision_of
 
-__all__ = ["Tracer", "TraceSink", "TRACE_SCHEMA", "node_path", "tree_definition", "versions"]
+__all__ = ["Tracer", "TraceSink", "TRACE_SCHEMA", "node_path", "tree_definition", "versions",
+           "environment"]
 
 TRACE_SCHEMA = "homeskills.trace/2"
 
@@ -93,6 +94,35 @@ def versions() -> dict[str, str]:
     except Exception:
         trees = "unknown"
     return {"homeskills": __version__, "py_trees": trees, "python": platform.python_version()}
+
+
+PACKAGES = ("numpy", "scipy", "scikit-learn", "pybullet", "opencv-python-headless",
+            "open3d-cpu", "open3d", "py_trees")
+"""The packages whose releases can move an evaluation's numbers (:func:`environment`)."""
+
+
+def environment() -> dict[str, str]:
+    """What numbers were computed with: Python, the installed :data:`PACKAGES` and the
+    processor (a report records it: another release or processor can round differently)."""
+    from importlib.metadata import PackageNotFoundError, version
+    found = {"python": platform.python_version()}
+    for name in PACKAGES:
+        try:
+            found[name] = version(name)
+        except PackageNotFoundError:
+            pass
+    found["processor"] = _processor() or platform.machine()
+    return found
+
+
+def _processor() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor()
 
 
 _FINISHED = (py_trees.common.Status.SUCCESS.value, py_trees.common.Status.FAILURE.value, "reset")

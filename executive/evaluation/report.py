@@ -7,6 +7,7 @@ from pathlib import Path
 from executive.evaluation.config import PAPER
 from executive.evaluation.results import LabelRatio, device_results
 from executive.evaluation.tables import evaluated, summarise, table1_rows, tries_histogram
+from executive.tracing import environment
 
 __all__ = ["write_report", "load_results", "five_lines"]
 
@@ -151,6 +152,7 @@ def write_report(out: str | Path, results: list[dict] | None = None, *, command:
     (out / "pictures").mkdir(parents=True, exist_ok=True)
     plot_tries(out / "pictures" / "tries_histogram.png", hist, max_tries)
     cfg = results[0].config if results else {}
+    env = environment()
     lines = ["# homeskills evaluation — the paper's experiments in simulation", ""]
     if command:
         lines += [f"Command: `{command}`", ""]
@@ -160,7 +162,7 @@ def write_report(out: str | Path, results: list[dict] | None = None, *, command:
               f"{cfg.get('labels_per_visit')} labels per visit, ≤ {cfg.get('max_visits')} "
               f"visits, ≤ {max_tries} tries per trial, seed {cfg.get('seed')}."
               + (f" Wall time {wall_s:.0f} s." if wall_s else ""),
-              f"Built with {_environment_line(environment())} — the same seed gives the same "
+              f"Built with {_environment_line(env)} — the same seed gives the same "
               f"numbers with the same libraries on the same kind of processor; another "
               f"processor or library release can round differently and move them.", "",
               "Each test trial starts at a random practice pose (seeded per trial, the same for "
@@ -214,38 +216,9 @@ def write_report(out: str | Path, results: list[dict] | None = None, *, command:
     path = out / "report.md"
     path.write_text("\n".join(lines) + "\n")
     (out / "summary.json").write_text(json.dumps(summary | {
-        "wall_s": wall_s, "command": command, "environment": environment()}, indent=1))
+        "wall_s": wall_s, "command": command, "environment": env}, indent=1))
     return path
 
-
-PACKAGES = ("numpy", "scipy", "scikit-learn", "pybullet", "opencv-python-headless",
-            "open3d-cpu", "open3d", "py_trees")
-
-
-def environment() -> dict[str, str]:
-    """What the numbers were computed with: Python, the numerical packages that are installed,
-    and the processor."""
-    import platform
-    from importlib.metadata import PackageNotFoundError, version
-    found = {"python": platform.python_version()}
-    for name in PACKAGES:
-        try:
-            found[name] = version(name)
-        except PackageNotFoundError:
-            pass
-    found["processor"] = _processor() or platform.machine()
-    return found
-
-
-def _processor() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    import platform
-    return platform.processor()
 
 
 def _environment_line(env: dict[str, str]) -> str:
