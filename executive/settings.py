@@ -99,7 +99,11 @@ class Settings:
     often as the best's, and with no boundary in view takes the mode; practice's resets keep
     the first choice);
     ``explore_retry_every`` (0):
-    after two misses every such retry tries the boundary away from the misses.
+    after two misses every such retry tries the boundary away from the misses;
+    ``follow_working`` (24; 0: off, the paper): once the skill's newest that many runtime labels
+    hold a failure, execution takes the deepest point among the predicted successes within
+    ``working_radius`` m of a runtime success that no later failure that close contradicted
+    (where it has worked since the world changed), when any is in view.
 
     Other devices: ``prior`` — ``"auto"`` borrows the examples of the other devices of the
     device's kind (in the store and in ``prior_stores``) with weight ``prior_weight`` ×
@@ -135,6 +139,8 @@ class Settings:
     retry_choice: str = "first"
     retry_rate_tolerance: float = 0.0
     explore_retry_every: int = 2
+    follow_working: int = 24
+    working_radius: float = 0.01
     runtime_sigma_scale: float = 0.5
     converged_without_failure: int = 12
     features: Any = field(default_factory=_default_features)

@@ -6,7 +6,7 @@ from scipy.stats import gaussian_kde
 
 from learning.svm import single_blas_thread
 
-__all__ = ["choose_point", "deepest_point", "MIN_POSITIVES", "CHOICES"]
+__all__ = ["choose_point", "deepest_point", "still_working", "MIN_POSITIVES", "CHOICES"]
 
 CHOICES = ("kde", "deepest")
 
@@ -96,8 +96,8 @@ def _spanned_coordinates(p: np.ndarray, rel_tol: float = 1e-6) -> np.ndarray:
 
 def deepest_point(points: np.ndarray, decision: np.ndarray, *, tie: float = 0.001,
                   margin: float = 0.0, rate: np.ndarray | None = None,
-                  rate_tolerance: float = 1.0, without_boundary: str = "largest"
-                  ) -> tuple[int, str]:
+                  rate_tolerance: float = 1.0, without_boundary: str = "largest",
+                  preferred: np.ndarray | None = None) -> tuple[int, str]:
     """Index of the candidate predicted to succeed that lies farthest from every candidate
     predicted to fail (the centre of the largest empty circle of the success region), and a
     reason. Execution noise and localisation error move the finger a few millimetres; this
@@ -105,7 +105,9 @@ def deepest_point(points: np.ndarray, decision: np.ndarray, *, tie: float = 0.00
     told apart by their decision value. ``margin`` > 0 counts candidates with a decision below it
     as failures too (the uncertain rim of the region). With no predicted failure among the
     candidates (no boundary in view) or no predicted success, the largest decision value is
-    taken."""
+    taken. ``preferred`` (M,) bool: where some of the predicted successes are preferred
+    (:func:`still_working`), the deepest of those, still measured from every predicted
+    failure."""
     from scipy.spatial import cKDTree
     points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     decision = np.asarray(decision, dtype=np.float64).reshape(-1)
@@ -129,11 +131,16 @@ def deepest_point(points: np.ndarray, decision: np.ndarray, *, tie: float = 0.00
     candidates = np.flatnonzero(positive)
     depth = cKDTree(points[~positive]).query(points[candidates], k=1)[0]
     note = ""
+    if preferred is not None:
+        keep = np.asarray(preferred, bool).reshape(-1)[candidates]
+        if keep.any() and not keep.all():
+            note = f", of the {keep.sum()} where it has worked since it last failed"
+            candidates, depth = candidates[keep], depth[keep]
     likely = _likely(rate, rate_tolerance, candidates)
     if not likely.all():
         kept = np.asarray(rate, dtype=np.float64).reshape(-1)[candidates[likely]]
-        note = (f", of the {likely.sum()} whose neighbours succeeded most often "
-                f"({kept.min():.2f}–{kept.max():.2f})")
+        note += (f", of the {likely.sum()} whose neighbours succeeded most often "
+                 f"({kept.min():.2f}–{kept.max():.2f})")
         candidates, depth = candidates[likely], depth[likely]
     deep = depth >= depth.max() - tie
     chosen = int(candidates[deep][np.argmax(decision[candidates[deep]])])
@@ -149,3 +156,27 @@ def _likely(rate: np.ndarray | None, tolerance: float, candidates: np.ndarray) -
         return np.ones(len(candidates), bool)
     r = np.asarray(rate, dtype=np.float64).reshape(-1)[candidates]
     return r >= r.max() - max(float(tolerance), 0.0)
+
+
+def still_working(candidates: np.ndarray, places: np.ndarray, labels: np.ndarray, *,
+                  radius: float) -> np.ndarray:
+    """Which ``candidates`` (M, 3) lie within ``radius`` of a place where the skill succeeded
+    that no later failure within ``radius`` has contradicted — ``places`` (n, 3) and ``labels``
+    (n,) in time order, all in one frame (the device's located reference). After the world
+    changes (an arm that drifted), these are where the robot has acted well since: the old
+    examples the change made wrong still stand wherever no new label has reached them."""
+    from scipy.spatial import cKDTree
+    candidates = np.asarray(candidates, np.float64).reshape(-1, 3)
+    places = np.asarray(places, np.float64).reshape(-1, 3)
+    labels = np.asarray(labels).reshape(-1).astype(bool)
+    if len(candidates) == 0 or not labels.any() or radius <= 0:
+        return np.zeros(len(candidates), bool)
+    standing = []
+    for i in np.flatnonzero(labels):
+        later = places[i + 1:][~labels[i + 1:]]
+        if not len(later) or np.min(np.linalg.norm(later - places[i], axis=1)) > radius:
+            standing.append(i)
+    if not standing:
+        return np.zeros(len(candidates), bool)
+    gaps = cKDTree(places[standing]).query(candidates, k=1)[0]
+    return gaps <= radius

@@ -207,13 +207,7 @@ class SkillModels:
         average (zero before the first) — each weighted as the classifier weighs it, so that
         old successes that runtime failures have since contradicted (an arm that drifted)
         stop pulling the centre of the next search back to where the skill used to work."""
-        points, references, y, origins = self.store.example_places(device, skill,
-                                                                   located_only=True)
-        geometry = points - references
-        keep = np.all(np.isfinite(geometry), axis=1)
-        geometry, y, origins = geometry[keep], y[keep], origins[keep]
-        geometry = _moved(geometry, self._drift(device, skill, geometry, y, origins,
-                                                record=False, memo=True))
+        geometry, y, origins = self._located_places(device, skill)
         wins = y == 1
         if not wins.any():
             return np.zeros(3)
@@ -224,6 +218,30 @@ class SkillModels:
         if np.all(weights == 1.0):
             return geometry[wins].mean(axis=0)
         return np.average(geometry[wins], axis=0, weights=weights)
+
+    def runtime_places(self, device: str, skill: str, newest: int
+                       ) -> tuple[np.ndarray, np.ndarray]:
+        """The skill's newest ``newest`` runtime labels: their places relative to the device's
+        located reference (moved by the arm's drift where the classifier moves them) and their
+        outcomes, in time order."""
+        geometry, y, origins = self._located_places(device, skill)
+        runtime = np.flatnonzero(origins == "runtime")[-int(newest):] if newest > 0 else \
+            np.zeros(0, int)
+        return geometry[runtime], y[runtime]
+
+    def _located_places(self, device: str, skill: str
+                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Every usable example of the skill with a located reference: its place relative to
+        the reference (moved by the arm's drift where the classifier moves it), label and
+        origin, in time order."""
+        points, references, y, origins = self.store.example_places(device, skill,
+                                                                   located_only=True)
+        geometry = points - references
+        keep = np.all(np.isfinite(geometry), axis=1)
+        geometry, y, origins = geometry[keep], y[keep], origins[keep]
+        geometry = _moved(geometry, self._drift(device, skill, geometry, y, origins,
+                                                record=False, memo=True))
+        return geometry, y, origins
 
     def _drift(self, device: str, skill: str, geometry: np.ndarray, y: np.ndarray,
                origins: np.ndarray, *, record: bool, memo: bool = False) -> Drift:

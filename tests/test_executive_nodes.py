@@ -326,3 +326,49 @@ def test_act_keeps_the_tool_in_the_safe_zone_moved_as_the_capture_says(world):
         outcomes[offset is None] = state.outcome
     assert outcomes[True].refused and "outside the device's safe zone" in outcomes[True].reason
     assert not outcomes[False].refused
+
+
+def test_select_point_after_a_runtime_miss_keeps_to_where_it_has_worked(world):
+    """Execution ('mode', context origin 'runtime'): once the skill's runtime labels hold a
+    failure, SelectPoint takes a predicted success within `working_radius` of the runtime
+    success no later failure contradicted, not the plain deepest point; practice (origin
+    'practice') and `follow_working=0` keep the plain deepest point."""
+    import dataclasses
+    from learning import Example
+    state = perceived(world)
+    capture = state.capture
+    store, located = world["store"], capture.located
+    geometry = capture.geometry
+    assert located is not None and geometry is not None
+
+    def label(i, success, origin):
+        store.append(DEVICE, ON, Example(capture.raw_features[i], success, capture.points[i],
+                                         origin=origin, reference=located))
+
+    for i in range(len(geometry)):           # practice: the scripted skill works above 1 m
+        label(i, bool(capture.points[i][2] > 1.0), "practice")
+    plain = SelectPoint(device=DEVICE, skill=ON, strategy="mode")
+    assert tick(plain, world)[0] == Status.SUCCESS
+    deepest = state.selected
+    decision = world["models"].get(DEVICE, ON).decision_function(capture.features)
+    # a runtime success at a predicted success 2 cm or more from the deepest point, then a miss
+    far = [i for i in np.argsort(-decision) if decision[i] > 0.5 and
+           np.linalg.norm(geometry[i] - geometry[deepest]) > 0.02]
+    assert far, "the scripted view has predicted successes away from its deepest point"
+    worked = int(far[0])
+    label(worked, True, "runtime")
+    label(deepest, False, "runtime")
+    world["context"].origin = "runtime"
+    node = SelectPoint(device=DEVICE, skill=ON, strategy="mode")
+    assert tick(node, world)[0] == Status.SUCCESS
+    assert np.linalg.norm(geometry[state.selected] - geometry[worked]) <= 0.01
+    assert "where it has worked since it last failed" in state.choice_reason
+    world["context"].origin = "practice"
+    assert tick(SelectPoint(device=DEVICE, skill=ON, strategy="mode"), world)[0] == \
+        Status.SUCCESS
+    assert "worked since" not in state.choice_reason
+    world["context"].origin = "runtime"
+    world["settings"] = dataclasses.replace(world["settings"], follow_working=0)
+    assert tick(SelectPoint(device=DEVICE, skill=ON, strategy="mode"), world)[0] == \
+        Status.SUCCESS
+    assert "worked since" not in state.choice_reason

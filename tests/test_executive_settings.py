@@ -132,3 +132,31 @@ def test_execution_point_follows_the_rate_and_boundary_settings():
     assert parse_overrides(["retry_choice=agreed"]) == {"retry_choice": "agreed"}
     with pytest.raises(ConfigError, match="retry_choice must be one of first, agreed"):
         parse_overrides(["retry_choice=best"])
+
+
+def test_working_near_waits_for_a_runtime_failure_and_follows_follow_working():
+    """``working_near`` says nothing while the skill's newest runtime labels are all successes
+    (a world that did not change) or with ``follow_working=0``; after a failure it marks the
+    candidates near the successes no later failure contradicted."""
+    from executive.nodes.select import working_near
+
+    class Models:
+        def __init__(self, places, labels):
+            self.places, self.labels = np.asarray(places, float), np.asarray(labels)
+            self.asked = []
+
+        def runtime_places(self, device, skill, newest):
+            self.asked.append(newest)
+            return self.places[-newest:], self.labels[-newest:]
+
+    candidates = np.array([[0, 0, 0.02], [0, 0, -0.02], [0, 0.03, 0.0]])
+    calm = Models([[0, 0, 0.02], [0, 0, -0.02]], [1, 1])
+    assert working_near(Settings(), calm, "d", "s", candidates) is None
+    changed = Models([[0, 0, -0.021], [0, 0, -0.02], [0, 0, 0.019]], [1, 0, 1])
+    assert working_near(Settings(), changed, "d", "s", candidates).tolist() == \
+        [True, False, False]
+    assert changed.asked == [Settings().follow_working]
+    assert working_near(Settings(follow_working=0), changed, "d", "s", candidates) is None
+    assert working_near(Settings(), changed, "d", "s", None) is None
+    # only the newest `follow_working` labels are read: the failure two labels back drops out
+    assert working_near(Settings(follow_working=1), changed, "d", "s", candidates) is None

@@ -172,3 +172,36 @@ def test_deepest_point_with_a_negative_rate_tolerance_keeps_the_best_rated():
     decision = np.where(sure | _disk(points, (0.015, 0.0), 0.022), 1.0, -1.0)
     i, _ = deepest_point(points, decision, rate=np.where(sure, 0.8, 0.5), rate_tolerance=-0.5)
     assert sure[i]
+
+
+def test_still_working_keeps_the_successes_no_later_failure_contradicted():
+    """A success stands until a later failure lands within the radius of it; candidates near a
+    standing success are the ones kept, and an earlier failure nearby does not undo it."""
+    from learning.choice import still_working
+    places = np.array([[0, 0, 0.02], [0, 0, 0.021], [0, 0.02, 0.03], [0, 0.02, 0.0],
+                       [0, 0.02, 0.001]])
+    labels = np.array([1, 0, 1, 0, 1])    # the first success was contradicted just after it
+    candidates = np.array([[0, 0, 0.018], [0, 0.02, 0.028], [0, 0.02, 0.004], [0, 0.05, 0.0]])
+    assert still_working(candidates, places, labels, radius=0.005).tolist() == \
+        [False, True, True, False]
+    assert not still_working(candidates, places, np.zeros(5), radius=0.005).any()
+    assert not still_working(candidates, places, labels, radius=0.0).any()
+    assert still_working(candidates[:0], places, labels, radius=0.005).shape == (0,)
+
+
+def test_deepest_point_prefers_where_it_has_worked_since():
+    """With ``preferred`` candidates among the predicted successes, the deepest of those is
+    taken (still measured from every predicted failure); with none of them a predicted success,
+    or all of them, the choice is the plain deepest point."""
+    from learning.choice import deepest_point
+    points = _wall_grid()
+    decision = np.where(_disk(points, (0.0, 0.0), 0.03), 0.8, -1.0)
+    plain, _ = deepest_point(points, decision)
+    worked = _disk(points, (0.0, 0.02), 0.006)
+    i, reason = deepest_point(points, decision, preferred=worked)
+    assert worked[i] and i != plain and "where it has worked since it last failed" in reason
+    # the deepest of the preferred: the point of that patch nearest the region's centre
+    assert np.linalg.norm(points[i, 1:] - [0.0, 0.014]) < 0.0025
+    outside = _disk(points, (0.0, 0.038), 0.004) & (decision < 0)
+    assert deepest_point(points, decision, preferred=outside)[0] == plain
+    assert deepest_point(points, decision, preferred=np.ones(len(points), bool))[0] == plain

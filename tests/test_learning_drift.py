@@ -31,6 +31,20 @@ AFTER = np.array([[0, 0, 1.5], [0, 0, 3.0], [0, 0, 2.8], [0, 0.5, 2.0], [0, 0, 3
                   [0, -0.5, 3.2]]) * CM
 
 
+def _store_drifted(store):
+    """A history (seed 5), then the first four runtime labels after a 2 cm drop, as device
+    "sw"'s skill "up" in ``store``; the history's geometry and labels."""
+    geometry, labels, runtime = _history(np.random.default_rng(5))
+    ref = np.array([0.6, 0.0, 1.0])
+    for g, label, rt in zip(np.vstack([geometry, AFTER[:4]]),
+                            np.r_[labels, _band(AFTER[:4], 2 * CM)],
+                            np.r_[runtime, np.ones(4, bool)]):
+        store.append("sw", "up", Example(np.zeros(4), bool(label), ref + g,
+                                         origin="runtime" if rt else "practice",
+                                         reference=ref))
+    return geometry, labels
+
+
 def test_the_labels_after_an_arm_drift_give_its_vector_and_where_it_began():
     """Four runtime labels after the arm dropped 2 cm: the examples before them moved 2 cm up
     explain them all, and the drift began at the first of them."""
@@ -85,16 +99,8 @@ def test_skill_models_fit_the_old_examples_moved_by_the_drift(tmp_path):
     success 2 cm above the old band (where the arm now must go), failure in its middle, and
     the success centre moves up with it; without it the old examples still say success in the
     old band and failure above it."""
-    rng = np.random.default_rng(5)
-    geometry, labels, runtime = _history(rng)
-    ref = np.array([0.6, 0.0, 1.0])
     with DeviceStore.open(tmp_path / "s.db") as store:
-        for g, label, rt in zip(np.vstack([geometry, AFTER[:4]]),
-                                np.r_[labels, _band(AFTER[:4], 2 * CM)],
-                                np.r_[runtime, np.ones(4, bool)]):
-            store.append("sw", "up", Example(np.zeros(4), bool(label), ref + g,
-                                             origin="runtime" if rt else "practice",
-                                             reference=ref))
+        _store_drifted(store)
         space = FeatureSpace("geometry", 0.006)
         high = space.transform(None, np.array([[0.0, -1 * CM, 3.5 * CM]]), None)
         old = space.transform(None, np.array([[0.0, 0.0, 1.0 * CM]]), None)
@@ -164,3 +170,24 @@ def test_a_long_history_is_read_only_as_far_back_as_the_reference():
     drift = estimate_drift(g, y, rt, length=0.006, reference=300)
     assert drift.found and drift.since == 2000 + len(geometry)
     assert drift.offset[2] == pytest.approx(2 * CM, abs=0.5 * CM)
+
+
+def test_runtime_places_are_the_newest_runtime_labels_moved_as_the_fit_moves_them(tmp_path):
+    """SkillModels.runtime_places: only runtime labels, the newest ``newest`` of them in time
+    order, relative to the located reference; the runtime labels from before the drift began
+    moved by its offset, those after it as they are."""
+    with DeviceStore.open(tmp_path / "s.db") as store:
+        geometry, labels = _store_drifted(store)
+        space = FeatureSpace("geometry", 0.006)
+        fixed = SkillModels(store, space, supersede_radius=0.015, drift_radius=0.0)
+        places, outcomes = fixed.runtime_places("sw", "up", 6)
+        assert np.allclose(places, np.vstack([geometry[-2:], AFTER[:4]]))
+        assert outcomes.tolist() == np.r_[labels[-2:], _band(AFTER[:4], 2 * CM)].tolist()
+        drifting = SkillModels(store, space, supersede_radius=0.015, drift_radius=0.03)
+        drifting.get("sw", "up")
+        drift = drifting.drifts[("sw", "up")]
+        assert drift.found
+        places, _ = drifting.runtime_places("sw", "up", 14)
+        unmoved = len(geometry) + 4 - drift.since      # the labels from the drift's start on
+        assert np.allclose(places[-unmoved:], np.vstack([geometry, AFTER[:4]])[drift.since:])
+        assert np.allclose(places[:-unmoved], geometry[-(14 - unmoved):] + drift.offset)

@@ -8,7 +8,7 @@ from executive.querying import StrategyChoices
 from skills.params import REQUIRED, Param
 
 __all__ = ["SelectPoint", "LEARNING_STRATEGIES", "STRATEGIES", "execution_point",
-           "execution_rate"]
+           "execution_rate", "working_near"]
 
 LEARNING_STRATEGIES = StrategyChoices()
 """Every registered query strategy (the built-ins: active, closest, random, explore)."""
@@ -25,19 +25,36 @@ def _deepest_options(settings, retry: bool) -> tuple[float, str]:
 
 
 def execution_point(settings, points: np.ndarray, decision: np.ndarray,
-                    rate: np.ndarray | None = None, retry: bool = False) -> tuple[int, str]:
+                    rate: np.ndarray | None = None, retry: bool = False,
+                    preferred: np.ndarray | None = None) -> tuple[int, str]:
     """Where to act during execution, among candidates with these ``decision`` values: the
     deepest point of the predicted success region (``execution_choice="deepest"``; with
     ``rate``, among the candidates whose examples succeeded most often, ``rate_tolerance``) or
     the paper's density mode of the positives (``"kde"``, weighted as ``mode_weighting``
-    says). ``retry``: the trial's earlier try missed (``retry_choice``)."""
+    says). ``retry``: the trial's earlier try missed (``retry_choice``); ``preferred``: the
+    candidates where the skill has worked since the world changed (``working_near``)."""
     from learning.choice import choose_point, deepest_point
     if settings.execution_choice == "deepest":
         tolerance, without_boundary = _deepest_options(settings, retry)
         return deepest_point(points, decision, margin=settings.deepest_margin, rate=rate,
-                             rate_tolerance=tolerance, without_boundary=without_boundary)
+                             rate_tolerance=tolerance, without_boundary=without_boundary,
+                             preferred=preferred)
     weighting = settings.mode_weighting
     return choose_point(points, decision, weights=None if weighting == "none" else weighting)
+
+
+def working_near(settings, models, device: str, skill: str,
+                 geometry: np.ndarray | None) -> np.ndarray | None:
+    """With ``follow_working``, once the skill's newest runtime labels hold a failure: which
+    candidates (``geometry`` relative to the located device) lie where it has worked since
+    (``learning.choice.still_working``); else None."""
+    if settings.follow_working <= 0 or geometry is None or not hasattr(models, "runtime_places"):
+        return None
+    places, labels = models.runtime_places(device, skill, settings.follow_working)
+    if not len(labels) or np.all(labels == 1):
+        return None
+    from learning.choice import still_working
+    return still_working(geometry, places, labels, radius=settings.working_radius)
 
 
 def execution_rate(settings, model, features: np.ndarray,
@@ -148,7 +165,12 @@ class SelectPoint(ExecutiveNode):
             state.tries > 0 or (state.last_outcome is not None
                                 and not state.last_outcome.success))
         rate = execution_rate(settings, model, capture.features[untried], retry)
-        i, reason = execution_point(settings, capture.points[untried], decision, rate, retry)
+        preferred = None
+        if self.context.origin == "runtime" and capture.geometry is not None:
+            preferred = working_near(settings, self.models, self.config["device"],
+                                     self.config["skill"], capture.geometry[untried])
+        i, reason = execution_point(settings, capture.points[untried], decision, rate, retry,
+                                    preferred)
         if retry and settings.retry_choice == "agreed" and settings.execution_choice == "deepest":
             reason = f"after a miss, where the examples agree: {reason}"
         return untried[int(i)], reason
