@@ -12,6 +12,7 @@ Rerun recording (:mod:`executive.recording`) see the same tree and the same even
 """
 from __future__ import annotations
 
+import functools
 import json
 import platform
 import re
@@ -101,9 +102,8 @@ PACKAGES = ("numpy", "scipy", "scikit-learn", "pybullet", "opencv-python-headles
 """The packages whose releases can move an evaluation's numbers (:func:`environment`)."""
 
 
-def environment() -> dict[str, str]:
-    """What numbers were computed with: Python, the installed :data:`PACKAGES` and the
-    processor (a report records it: another release or processor can round differently)."""
+@functools.lru_cache(maxsize=1)
+def _environment() -> tuple[tuple[str, str], ...]:
     from importlib.metadata import PackageNotFoundError, version
     found = {"python": platform.python_version()}
     for name in PACKAGES:
@@ -112,7 +112,14 @@ def environment() -> dict[str, str]:
         except PackageNotFoundError:
             pass
     found["processor"] = _processor() or platform.machine()
-    return found
+    return tuple(found.items())
+
+
+def environment() -> dict[str, str]:
+    """What numbers were computed with: Python, the installed :data:`PACKAGES` and the
+    processor (a report and every trace header record it: another release or processor can
+    round differently). Read once per process."""
+    return dict(_environment())
 
 
 def _processor() -> str:
@@ -172,7 +179,7 @@ class Tracer:
             self._file = self.path.open("w", encoding="utf-8")
         self._write({"type": "header", "schema": TRACE_SCHEMA,
                      "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "versions": versions(),
-                     **_jsonable(self.meta)})
+                     "environment": environment(), **_jsonable(self.meta)})
 
     def attach(self, tree: py_trees.trees.BehaviourTree) -> None:
         """Trace a tree that is about to run: write its definition, follow its ticks (py_trees'

@@ -66,6 +66,8 @@ def test_a_trace_file_has_header_trees_statuses_and_decisions(handles, tmp_path)
     assert header["type"] == "header" and header["schema"] == TRACE_SCHEMA
     assert header["seed"] == 3 and header["home"] == "stand_in_home"
     assert set(header["versions"]) == {"homeskills", "py_trees", "python"}
+    assert {"python", "numpy", "scikit-learn", "pybullet", "processor"} <= \
+        set(header["environment"])
     trees = [r for r in records if r["type"] == "tree"]
     assert [t["run"] for t in trees] == [1, 2]
     ids = {n["id"] for t in trees for n in t["nodes"]}
