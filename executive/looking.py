@@ -238,13 +238,13 @@ def _in_view(cloud, tries: list[tuple[np.ndarray, Any]], limit: float, device: s
 
 
 def _locate(store, settings, device: str, skill: str, frame, cloud, believed: np.ndarray,
-            rng, new_landmark: dict | None = None) -> tuple[np.ndarray, float | None, np.ndarray]:
+            rng, new_landmark: dict) -> tuple[np.ndarray, float | None, np.ndarray]:
     """The device's reference in this capture — the centre of the device's region in the
     capture its landmark was cut from — found from the skill's landmark, or from the belief;
     its correlation score (None: not found); and how far from where the pose belief put it the
     device was found. A skill without a landmark gets one cut from this capture (its first),
-    around the device's region nearest the hint — stored now, or put in ``new_landmark`` for the
-    caller to store once the capture turned out to show the device."""
+    around the device's region nearest the hint, put in ``new_landmark`` for the caller to
+    store once the capture turned out to show the device."""
     if not settings.localize:
         return believed, None, np.zeros(3)
     from perception.landmark import Landmark, locate
@@ -259,11 +259,7 @@ def _locate(store, settings, device: str, skill: str, frame, cloud, believed: np
             landmark = Landmark.from_frame(frame, believed + offset)
         except PerceptionError:
             landmark, offset = Landmark.from_frame(frame, believed), np.zeros(3)
-        arrays = {**landmark.to_arrays(), "offset": offset, "anchor": np.zeros(3)}
-        if new_landmark is None:
-            store.set_skill_arrays(device, skill, LANDMARK, arrays)
-        else:
-            new_landmark.update(arrays)
+        new_landmark.update({**landmark.to_arrays(), "offset": offset, "anchor": np.zeros(3)})
         return believed + offset, 1.0, np.zeros(3)
     # offset: from the hint to the landmark's reference; anchor: from there to the device's
     # region centre (landmarks of older stores were cut at the hint: offset 0)

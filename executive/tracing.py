@@ -89,12 +89,9 @@ def _preorder(root: py_trees.behaviour.Behaviour) -> list:
 def versions() -> dict[str, str]:
     """The versions a trace was written with."""
     from homeskills import __version__
-    try:
-        from importlib.metadata import version
-        trees = version("py_trees")
-    except Exception:
-        trees = "unknown"
-    return {"homeskills": __version__, "py_trees": trees, "python": platform.python_version()}
+    env = environment()
+    return {"homeskills": __version__, "py_trees": env.get("py_trees", "unknown"),
+            "python": env["python"]}
 
 
 PACKAGES = ("numpy", "scipy", "scikit-learn", "pybullet", "opencv-python-headless",

@@ -220,7 +220,6 @@ def write_report(out: str | Path, results: list[dict] | None = None, *, command:
     return path
 
 
-
 def _environment_line(env: dict[str, str]) -> str:
     parts = [f"{k} {v}" for k, v in env.items() if k not in ("python", "processor")]
     return f"Python {env['python']} ({', '.join(parts)}) on {env['processor']}"
