@@ -85,6 +85,17 @@ def image_size(text: str) -> tuple[int, int]:
     return w, h
 
 
+def candidate_count(text: str) -> int:
+    """A number of candidates per capture: an integer, at least 2 (a classifier needs a choice)."""
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got '{text}'") from None
+    if n < 2:
+        raise argparse.ArgumentTypeError(f"{n} candidates per capture are too few (at least 2)")
+    return n
+
+
 def parser(prog: str, description: str, *, world: bool = True) -> argparse.ArgumentParser:
     """An argument parser with the options every verb takes."""
     p = _ArgumentParser(prog=f"python -m executive.{prog}", description=description)
@@ -101,7 +112,7 @@ def parser(prog: str, description: str, *, world: bool = True) -> argparse.Argum
                        help="write a JSON-lines trace of every node status change")
         p.add_argument("--image-size", type=image_size, default=(640, 480), metavar="WxH",
                        help="camera image size (default 640x480)")
-        p.add_argument("--candidates", type=int, default=None,
+        p.add_argument("--candidates", type=candidate_count, default=None,
                        help="candidates per capture (default: 3000 practising, 1500 running)")
         add_method_options(p)
         add_robot_options(p)

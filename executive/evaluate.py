@@ -13,7 +13,8 @@ import sys
 import time
 from pathlib import Path
 
-from executive.cli import add_robot_options, check_ground_truth, guard, image_size
+from executive.cli import (add_robot_options, candidate_count, check_ground_truth, guard,
+                           image_size)
 
 __all__ = ["main", "build_parser", "config_from_args"]
 
@@ -38,9 +39,9 @@ def build_parser():
     p.add_argument("--tries", type=int, default=5, help="executions per trial at most")
     p.add_argument("--image-size", type=image_size, default=(640, 480), metavar="WxH",
                    help="camera image size (default 640x480; patch windows scale with it)")
-    p.add_argument("--candidates", type=int, default=None, metavar="N",
+    p.add_argument("--candidates", type=candidate_count, default=None, metavar="N",
                    help="candidates per capture, practice and runtime (default 3000 / 1500)")
-    p.add_argument("--runtime-candidates", type=int, default=None, metavar="N",
+    p.add_argument("--runtime-candidates", type=candidate_count, default=None, metavar="N",
                    help="candidates per capture at execution (default: as --candidates)")
     p.add_argument("--max-visits", type=int, default=100, help="practice visits per device")
     p.add_argument("--labels-per-visit", type=int, default=6)

@@ -83,7 +83,8 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
     landmark: dict = {}             # a first capture's landmark, stored once the capture is good
     located, score, shift = _locate(store, settings, device, skill, frame, cloud, believed,
                                     handles["rng"], landmark)
-    error = _stop_error(handles, device, skill, located, score)
+    sighting: dict = {}             # this capture's sighting, stored once the capture is good
+    error = _stop_error(handles, device, skill, located, score, sighting)
     zone_offset = _zone_offset(settings, error)
     region = None
     if request.on_device:
@@ -98,7 +99,7 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
                                  seed=seed)
             region = around if around.found or region.found else region
     if request.centre is not None:
-        centre = np.asarray(request.centre, float)
+        centre = _handed_over(handles, device, skill, np.asarray(request.centre, float), located)
     elif region is not None and region.found:
         centre = region.centre
     else:
@@ -125,6 +126,8 @@ def look(handles: dict[str, Any], request: LookRequest) -> Generator[None, None,
                               f"of '{device}'{where}")
     if landmark:        # not before: a capture that missed the device must not become its view
         store.set_skill_arrays(device, skill, LANDMARK, landmark)
+    if sighting:        # nor count among where its captures saw it
+        store.set_skill_arrays(device, skill, SIGHTINGS, sighting, refit=False)
     raw = np.asarray(_extractor(store, settings, device, skill, frame)
                      .compute(frame.rgb, cloud.pixels[indices]))
     basis = _basis(handles, request, raw, frame)
@@ -187,12 +190,13 @@ judged by them (``repark_shift``)."""
 
 
 def _stop_error(handles, device: str, skill: str, located: np.ndarray,
-                score: float | None) -> tuple[np.ndarray, int] | None:
+                score: float | None, sighting: dict) -> tuple[np.ndarray, int] | None:
     """How far (map frame) this capture's located reference, placed in the map by the pose
     belief, lies from where every capture of the skill placed it on average — the base's
     localization error at the device (the errors of many drives average out) — and how many
-    captures that average holds, this one included. The sighting is added to the store's
-    running sum. None when the landmark was not found, or when neither
+    captures that average holds, this one included. The store's running sum with this
+    sighting added is put in ``sighting`` for the caller to store once the capture turned out
+    to show the device. None when the landmark was not found, or when neither
     ``zone_follows_device`` nor ``repark_shift`` asks for it."""
     settings, store = handles["settings"], handles["store"]
     if score is None or not (settings.zone_follows_device or settings.repark_shift > 0):
@@ -202,8 +206,7 @@ def _stop_error(handles, device: str, skill: str, located: np.ndarray,
     before = store.skill_arrays(device, skill, SIGHTINGS)
     total = np.asarray(before.get("sum", np.zeros(3)), float) + seen
     count = int(np.asarray(before.get("count", 0))) + 1
-    store.set_skill_arrays(device, skill, SIGHTINGS, {"sum": total, "count": np.asarray(count)},
-                           refit=False)
+    sighting.update({"sum": total, "count": np.asarray(count)})
     return seen - total / count, count
 
 
@@ -270,6 +273,21 @@ def _locate(store, settings, device: str, skill: str, frame, cloud, believed: np
     if not found.found:
         return believed + offset + anchor, None, np.zeros(3)
     return found.point + anchor, found.score, found.shift
+
+
+def _handed_over(handles, device: str, skill: str, handed: np.ndarray,
+                 located: np.ndarray) -> np.ndarray:
+    """Where to centre a capture that the other skill of the pair handed ``handed`` to: there,
+    unless the skill has succeeded before and the point lies more than the settings'
+    ``handoff_sigmas`` of its search prior from where its successes lie (the located reference
+    plus their average offset) — a drawer pushed shut 8 cm above its handle hands that point
+    to drawer.open, whose prior around it holds no point of the handle — then where they lie."""
+    limit = handles["settings"].handoff_sigmas
+    if limit <= 0 or handles["store"].counts(device, skill)[1] == 0:
+        return handed
+    usual = located + _success_offset(handles, device, skill)
+    sigma = np.asarray(handles["registry"].get(skill).search_sigma, float)
+    return usual if float(np.linalg.norm((handed - usual) / sigma)) > limit else handed
 
 
 def _success_offset(handles, device: str, skill: str) -> np.ndarray:

@@ -4,7 +4,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-__all__ = ["Settings", "PAPER_PATCH_SIZES", "patch_sizes_for", "parse_overrides"]
+__all__ = ["Settings", "PAPER_PATCH_SIZES", "patch_sizes_for", "parse_overrides",
+           "out_of_range"]
 
 PAPER_PATCH_SIZES = (41, 81, 161, 321)
 """The paper's patch windows, in pixels of a 640-pixel-wide image."""
@@ -47,6 +48,10 @@ class Settings:
     its points lies within ``handoff_reach`` (0: only the zone decides; ours 0.05 m) of the
     handed-over point (a cabinet's rail above an open drawer lies inside the zone);
     ``centre_on_successes`` (False) centres later captures on where the skill succeeded before;
+    ``handoff_sigmas`` (0: the paper, always the handed-over point; ours 2) centres the
+    complement's capture after a success on where the complement succeeded before instead of
+    on the point the skill handed over, when that point lies farther than this many σ of the
+    complement's search prior from there (a drawer pushed shut far from its handle);
     ``runtime_sigma_scale`` (1) shrinks the search prior at execution (the full prior around the
     same centre is tried before the located reference when the shrunk one sees no point there);
     ``repark_when_stopped`` (False) drives to the device again and captures afresh after an
@@ -165,6 +170,7 @@ class Settings:
     repark_when_unlocated: bool = True
     candidates_in_zone: bool = False
     centre_on_successes: bool = True
+    handoff_sigmas: float = 0.0
     explore_spacing: float = 0.015
     strategy_options: dict = field(default_factory=dict)
     prior: str = "auto"
@@ -178,6 +184,13 @@ class Settings:
     forget_radius: float = 0.0
     drift_radius: float = 0.03
     training_window: int = 400
+
+    def __post_init__(self):
+        for name, value in vars(self).items():
+            problem = out_of_range(name, value)
+            if problem:
+                raise ValueError(f"The '{name}' parameter of Settings {problem}. "
+                                 f"Got {value!r} instead.")
 
     def models(self, store: Any) -> Any:
         """The classifiers of ``store`` as these settings describe them
@@ -211,7 +224,8 @@ class Settings:
 
 def parse_overrides(items) -> dict[str, Any]:
     """``["localize=false", "geometry_length=0.005"]`` → typed Settings overrides; a name that
-    is not a setting, or a value of the wrong type, is a ConfigError naming it."""
+    is not a setting, a value of the wrong type, outside its choices or out of its range
+    (:func:`out_of_range`), is a ConfigError naming it."""
     import dataclasses
     from homeskills.errors import ConfigError
     from homeskills.plugins import did_you_mean
@@ -244,8 +258,38 @@ def parse_overrides(items) -> dict[str, Any]:
         if choices is not None and value not in choices:
             raise ConfigError(f"--set {item}: {name} must be one of {', '.join(choices)}"
                               f"{did_you_mean(str(value), choices)}")
+        problem = out_of_range(name, value)
+        if problem:
+            raise ConfigError(f"--set {item}: {name} {problem}")
         out[name] = value
     return out
+
+
+_AT_LEAST = {"candidates_practice": 2, "candidates_runtime": 2, "pca_components": 1,
+             "labels_per_visit": 1, "stable_labels": 1, "min_per_class": 1}
+_POSITIVE = {"tour_sigma", "max_reference_offset", "localize_search", "localize_refine",
+             "geometry_length", "runtime_sigma_scale", "prior_half"}
+_BETWEEN = {"stable_kappa": (-1.0, 1.0), "supersede_factor": (0.0, 1.0)}
+_ANY_NUMBER = {"deepest_margin", "rate_tolerance", "retry_rate_tolerance"}
+
+
+def out_of_range(name: str, value: Any) -> str | None:
+    """What a numeric setting's ``value`` must be, when it is not (None when it is fine):
+    counts and lengths are never negative, sizes and radii the method
+    divides by are positive, fractions lie in their interval; a decision margin or a rate
+    tolerance may be any number."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or name in _ANY_NUMBER:
+        return None
+    if value != value:                  # NaN
+        return "must be a number"
+    if name in _AT_LEAST and value < _AT_LEAST[name]:
+        return f"must be at least {_AT_LEAST[name]}"
+    if name in _POSITIVE and not value > 0:
+        return "must be greater than 0"
+    if name in _BETWEEN:
+        low, high = _BETWEEN[name]
+        return None if low <= value <= high else f"must lie between {low:g} and {high:g}"
+    return "must not be negative" if value < 0 else None
 
 
 def _choices(name: str) -> list[str] | None:

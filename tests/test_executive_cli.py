@@ -139,3 +139,17 @@ def test_skills_list_all_and_executive_plugins_read_every_group():
     assert re.search(r"^\s+operate\s+homeskills \S+\s+executive.subtrees:OPERATE$", listed.stdout,
                      re.MULTILINE)
     assert "executive.subtrees:OPERATE" in plugins.stdout
+
+
+def test_too_few_candidates_and_a_range_error_are_one_line_before_anything_opens(tmp_path):
+    """--candidates 1 is an argument error; --set working_radius=-1 a one-line config error;
+    neither writes the store."""
+    store = tmp_path / "s.sqlite"
+    proc = cli("tour", "--store", str(store), "--candidates", "1")
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert "argument --candidates: 1 candidates per capture are too few (at least 2)" \
+        in proc.stderr
+    proc = cli("tour", "--store", str(store), "--set", "working_radius=-1")
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1
+    assert "working_radius must not be negative" in proc.stderr
+    assert not store.exists()

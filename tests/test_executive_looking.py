@@ -253,3 +253,55 @@ def test_a_narrowed_runtime_prior_that_misses_the_front_widens_before_leaving_it
     assert np.median(depth) < 0.03, np.percentile(depth, [50, 90])
     with pytest.raises(PerceptionError, match="out of view"):
         runtime_look(sigma=0.01)               # the narrowed prior's depth σ, given
+
+
+def test_a_capture_that_fails_stores_neither_a_landmark_nor_a_sighting(session, monkeypatch):
+    """A capture that turns out to show too few candidates raises, and the store keeps what it
+    had: a skill's first such capture leaves no landmark and no sighting; after a good
+    capture (one sighting), a failing one leaves that one sighting alone."""
+    import perception.candidates as candidates
+    from executive.looking import SIGHTINGS
+    from perception.errors import PerceptionError
+    _register(session)
+    session.world.set_device_state(DEVICE, open=0.0)
+    session.world.place_robot(session.home.tour_stop(DEVICE).parking_pose)
+    store, skill = session.store, "drawer.close"
+    sample = candidates.sample_candidates
+    monkeypatch.setattr(candidates, "sample_candidates", lambda *a, **k: sample(*a, **k)[:1])
+    with pytest.raises(PerceptionError, match="only 1 candidate point"):
+        _look(session)
+    assert not store.skill_arrays(DEVICE, skill, LANDMARK)
+    assert not store.skill_arrays(DEVICE, skill, SIGHTINGS)
+    monkeypatch.setattr(candidates, "sample_candidates", sample)
+    _look(session)
+    assert int(store.skill_arrays(DEVICE, skill, SIGHTINGS)["count"]) == 1
+    monkeypatch.setattr(candidates, "sample_candidates", lambda *a, **k: sample(*a, **k)[:1])
+    with pytest.raises(PerceptionError, match="only 1 candidate point"):
+        _look(session)
+    assert int(store.skill_arrays(DEVICE, skill, SIGHTINGS)["count"]) == 1
+
+
+def test_a_handed_over_point_far_from_where_the_skill_succeeds_is_not_the_centre():
+    """``handoff_sigmas``: the complement's capture centres on the point the skill handed
+    over, unless the complement has succeeded before and that point lies more than so many σ
+    of its search prior from where its successes lie (located reference + their offset); off
+    (0, the paper) and before the first success it is always the handed-over point."""
+    import dataclasses
+    from types import SimpleNamespace
+    from executive.looking import _handed_over
+    from executive.settings import Settings
+    located, offset = np.array([0.6, 0.0, 0.5]), np.array([0.0, -0.04, 0.02])
+    usual = located + offset
+
+    def handles(sigmas, successes=3):
+        return {"settings": dataclasses.replace(Settings(), handoff_sigmas=sigmas),
+                "store": SimpleNamespace(counts=lambda d, s: (4, successes)),
+                "models": SimpleNamespace(success_offset=lambda d, s: offset),
+                "registry": SimpleNamespace(get=lambda s: SimpleNamespace(
+                    search_sigma=(0.02, 0.06, 0.03)))}
+    near = usual + [0.0, 0.05, 0.02]            # 1.1 σ away: the handed-over point stands
+    far = usual + [0.0, 0.06, 0.08]             # 2.8 σ (a push 8 cm above the handle)
+    assert np.allclose(_handed_over(handles(2.0), "d", "s", near, located), near)
+    assert np.allclose(_handed_over(handles(2.0), "d", "s", far, located), usual)
+    assert np.allclose(_handed_over(handles(0.0), "d", "s", far, located), far)
+    assert np.allclose(_handed_over(handles(2.0, successes=0), "d", "s", far, located), far)

@@ -37,6 +37,13 @@ def test_an_unknown_setting_is_a_config_error_with_a_suggestion():
         parse_overrides(["localize"])                 # no '='
 
 
+def _refused(item: str) -> str:
+    """The ConfigError's message for one --set item (the test fails if none is raised)."""
+    with pytest.raises(ConfigError) as e:
+        parse_overrides([item])
+    return str(e.value)
+
+
 def test_a_value_of_the_wrong_type_is_a_config_error_naming_the_setting():
     """An int, float or bool setting given text it cannot take names the setting and type."""
     cases = (("min_per_class=many", "min_per_class takes an integer, got 'many'"),
@@ -44,9 +51,29 @@ def test_a_value_of_the_wrong_type_is_a_config_error_naming_the_setting():
              ("geometry_length=short", "geometry_length takes a number, got 'short'"),
              ("localize=maybe", "localize takes true or false, got 'maybe'"))
     for item, message in cases:
-        with pytest.raises(ConfigError) as e:
-            parse_overrides([item])
-        assert message in str(e.value), item
+        assert f"--set {item}: {message}" in _refused(item), item
+
+
+def test_a_value_out_of_its_range_is_a_config_error_and_a_settings_error():
+    """A negative length, a count below its least, a fraction outside its interval: --set
+    names the item and what the setting must be; Settings(...) itself refuses the value."""
+    cases = (("working_radius=-1", "working_radius must not be negative"),
+             ("follow_working=-3", "follow_working must not be negative"),
+             ("geometry_length=0", "geometry_length must be greater than 0"),
+             ("min_per_class=0", "min_per_class must be at least 1"),
+             ("candidates_runtime=1", "candidates_runtime must be at least 2"),
+             ("supersede_factor=1.5", "supersede_factor must lie between 0 and 1"),
+             ("drift_radius=nan", "drift_radius must be a number"))
+    for item, message in cases:
+        assert _refused(item) == f"--set {item}: {message}", item
+    # the off switches and the settings that take any number still pass
+    assert parse_overrides(["working_radius=0", "follow_working=0", "deepest_margin=-0.2",
+                            "retry_rate_tolerance=-1"]) == {
+        "working_radius": 0.0, "follow_working": 0, "deepest_margin": -0.2,
+        "retry_rate_tolerance": -1.0}
+    with pytest.raises(ValueError, match="The 'working_radius' parameter of Settings must not "
+                                         "be negative"):
+        Settings(working_radius=-0.01)
 
 
 def test_a_tuple_setting_takes_a_path_not_its_characters():
