@@ -278,16 +278,21 @@ def _locate(store, settings, device: str, skill: str, frame, cloud, believed: np
 def _handed_over(handles, device: str, skill: str, handed: np.ndarray,
                  located: np.ndarray) -> np.ndarray:
     """Where to centre a capture that the other skill of the pair handed ``handed`` to: there,
-    unless the skill has succeeded before and the point lies more than the settings'
-    ``handoff_sigmas`` of its search prior from where its successes lie (the located reference
-    plus their average offset) — a drawer pushed shut 8 cm above its handle hands that point
-    to drawer.open, whose prior around it holds no point of the handle — then where they lie."""
+    unless the skill has succeeded before and, across the device's face (the base frame's
+    lateral and vertical axes), the point lies more than the settings' ``handoff_sigmas`` of
+    its search prior from where its successes lie (the located reference plus their average
+    offset) — a drawer pushed shut 8 cm above its handle hands that point to drawer.open,
+    whose prior around it holds no point of the handle. Then the centre moves across the face
+    to where they lie, at the handed-over depth (an open drawer's front is where the pull
+    left it, not where the landmark puts it)."""
     limit = handles["settings"].handoff_sigmas
     if limit <= 0 or handles["store"].counts(device, skill)[1] == 0:
         return handed
     usual = located + _success_offset(handles, device, skill)
     sigma = np.asarray(handles["registry"].get(skill).search_sigma, float)
-    return usual if float(np.linalg.norm((handed - usual) / sigma)) > limit else handed
+    if float(np.linalg.norm(((handed - usual) / sigma)[1:])) <= limit:
+        return handed
+    return np.array([handed[0], usual[1], usual[2]])
 
 
 def _success_offset(handles, device: str, skill: str) -> np.ndarray:

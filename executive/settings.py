@@ -170,7 +170,7 @@ class Settings:
     repark_when_unlocated: bool = True
     candidates_in_zone: bool = False
     centre_on_successes: bool = True
-    handoff_sigmas: float = 0.0
+    handoff_sigmas: float = 2.0
     explore_spacing: float = 0.015
     strategy_options: dict = field(default_factory=dict)
     prior: str = "auto"

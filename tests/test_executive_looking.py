@@ -285,7 +285,8 @@ def test_a_handed_over_point_far_from_where_the_skill_succeeds_is_not_the_centre
     """``handoff_sigmas``: the complement's capture centres on the point the skill handed
     over, unless the complement has succeeded before and that point lies more than so many σ
     of its search prior from where its successes lie (located reference + their offset); off
-    (0, the paper) and before the first success it is always the handed-over point."""
+    (0, the paper) and before the first success it is always the handed-over point; the
+    depth (base x) stays the handed-over one."""
     import dataclasses
     from types import SimpleNamespace
     from executive.looking import _handed_over
@@ -299,9 +300,10 @@ def test_a_handed_over_point_far_from_where_the_skill_succeeds_is_not_the_centre
                 "models": SimpleNamespace(success_offset=lambda d, s: offset),
                 "registry": SimpleNamespace(get=lambda s: SimpleNamespace(
                     search_sigma=(0.02, 0.06, 0.03)))}
-    near = usual + [0.0, 0.05, 0.02]            # 1.1 σ away: the handed-over point stands
-    far = usual + [0.0, 0.06, 0.08]             # 2.8 σ (a push 8 cm above the handle)
+    near = usual + [0.06, 0.05, 0.02]           # 1.1 σ across the face: the point stands
+    far = usual + [0.03, 0.06, 0.08]            # 2.8 σ across it (8 cm above the handle)
     assert np.allclose(_handed_over(handles(2.0), "d", "s", near, located), near)
-    assert np.allclose(_handed_over(handles(2.0), "d", "s", far, located), usual)
+    assert np.allclose(_handed_over(handles(2.0), "d", "s", far, located),
+                       [far[0], usual[1], usual[2]])     # across the face, at its depth
     assert np.allclose(_handed_over(handles(0.0), "d", "s", far, located), far)
     assert np.allclose(_handed_over(handles(2.0, successes=0), "d", "s", far, located), far)
