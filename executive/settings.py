@@ -48,10 +48,11 @@ class Settings:
     its points lies within ``handoff_reach`` (0: only the zone decides; ours 0.05 m) of the
     handed-over point (a cabinet's rail above an open drawer lies inside the zone);
     ``centre_on_successes`` (False) centres later captures on where the skill succeeded before;
-    ``handoff_sigmas`` (0: the paper, always the handed-over point; ours 2) centres the
-    complement's capture after a success on where the complement succeeded before instead of
-    on the point the skill handed over, when that point lies farther than this many σ of the
-    complement's search prior from there (a drawer pushed shut far from its handle);
+    ``handoff_sigmas`` (0: the paper, always the handed-over point; ours 2): in practice, when
+    the point a success handed over lies, across the device's face, farther than this many σ
+    of the complement's search prior from where the complement succeeded before, the
+    complement's capture centres there instead, at the handed-over depth (a drawer pushed shut
+    far from its handle);
     ``runtime_sigma_scale`` (1) shrinks the search prior at execution (the full prior around the
     same centre is tried before the located reference when the shrunk one sees no point there);
     ``repark_when_stopped`` (False) drives to the device again and captures afresh after an
@@ -275,9 +276,9 @@ _ANY_NUMBER = {"deepest_margin", "rate_tolerance", "retry_rate_tolerance"}
 
 def out_of_range(name: str, value: Any) -> str | None:
     """What a numeric setting's ``value`` must be, when it is not (None when it is fine):
-    counts and lengths are never negative, sizes and radii the method
-    divides by are positive, fractions lie in their interval; a decision margin or a rate
-    tolerance may be any number."""
+    counts and lengths are never negative, sizes and radii the method divides by are
+    positive, fractions lie in their interval; a decision margin or a rate tolerance may be
+    any number."""
     if isinstance(value, bool) or not isinstance(value, (int, float)) or name in _ANY_NUMBER:
         return None
     if value != value:                  # NaN
