@@ -288,7 +288,7 @@ def _handed_over(handles, device: str, skill: str, handed: np.ndarray,
     limit = handles["settings"].handoff_sigmas
     if limit <= 0 or handles["store"].counts(device, skill)[1] == 0:
         return handed
-    usual = located + _success_offset(handles, device, skill)
+    usual = located + handles["models"].success_offset(device, skill)
     sigma = np.asarray(handles["registry"].get(skill).search_sigma, float)
     if float(np.linalg.norm(((handed - usual) / sigma)[1:])) <= limit:
         return handed

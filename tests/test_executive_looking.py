@@ -286,7 +286,8 @@ def test_a_handed_over_point_far_from_where_the_skill_succeeds_is_not_the_centre
     over, unless the complement has succeeded before and that point lies more than so many σ
     of its search prior from where its successes lie (located reference + their offset); off
     (0, the paper) and before the first success it is always the handed-over point; the
-    depth (base x) stays the handed-over one."""
+    depth (base x) stays the handed-over one. Where the successes lie does not depend on
+    whether the search prior centres on them (``centre_on_successes``)."""
     import dataclasses
     from types import SimpleNamespace
     from executive.looking import _handed_over
@@ -294,8 +295,9 @@ def test_a_handed_over_point_far_from_where_the_skill_succeeds_is_not_the_centre
     located, offset = np.array([0.6, 0.0, 0.5]), np.array([0.0, -0.04, 0.02])
     usual = located + offset
 
-    def handles(sigmas, successes=3):
-        return {"settings": dataclasses.replace(Settings(), handoff_sigmas=sigmas),
+    def handles(sigmas, successes=3, centre=True):
+        return {"settings": dataclasses.replace(Settings(), handoff_sigmas=sigmas,
+                                                centre_on_successes=centre),
                 "store": SimpleNamespace(counts=lambda d, s: (4, successes)),
                 "models": SimpleNamespace(success_offset=lambda d, s: offset),
                 "registry": SimpleNamespace(get=lambda s: SimpleNamespace(
@@ -303,7 +305,8 @@ def test_a_handed_over_point_far_from_where_the_skill_succeeds_is_not_the_centre
     near = usual + [0.06, 0.05, 0.02]           # 1.1 σ across the face: the point stands
     far = usual + [0.03, 0.06, 0.08]            # 2.8 σ across it (8 cm above the handle)
     assert np.allclose(_handed_over(handles(2.0), "d", "s", near, located), near)
-    assert np.allclose(_handed_over(handles(2.0), "d", "s", far, located),
-                       [far[0], usual[1], usual[2]])     # across the face, at its depth
+    for centre in (True, False):                # across the face, at its depth
+        assert np.allclose(_handed_over(handles(2.0, centre=centre), "d", "s", far, located),
+                           [far[0], usual[1], usual[2]])
     assert np.allclose(_handed_over(handles(0.0), "d", "s", far, located), far)
     assert np.allclose(_handed_over(handles(2.0, successes=0), "d", "s", far, located), far)
