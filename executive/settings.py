@@ -93,8 +93,11 @@ class Settings:
 
     Where to act: ``execution_choice`` — ``"kde"`` (the paper: the density mode of the
     positively classified candidates, weighted as ``mode_weighting`` says: ``"decision"`` or
-    ``"none"``, the paper) or ``"deepest"`` (the predicted success farthest from every predicted
-    failure, decision < ``deepest_margin`` counting as failure; measured and left off:
+    ``"none"``, the paper) or ``"deepest"`` (among the candidates whose decision exceeds
+    ``deepest_margin``, the one farthest from every predicted failure — ``deepest_depth_from``
+    ``"boundary"``: from the candidates with decision <= 0; ``"margin"`` (before session 15):
+    from every candidate under the margin, the uncertain rim counting as failure too;
+    measured and left off:
     ``rate_tolerance`` < 1 — only among the predicted successes whose nearby examples succeeded,
     kernel-weighted, within that much as often as the best's; ``deepest_without_boundary`` —
     ``"mode"``: with every candidate predicted to succeed, their density mode instead of the
@@ -140,6 +143,7 @@ class Settings:
     mode_weighting: str = "decision"
     execution_choice: str = "deepest"
     deepest_margin: float = 0.5
+    deepest_depth_from: str = "boundary"
     rate_tolerance: float = 1.0
     deepest_without_boundary: str = "largest"
     retry_choice: str = "first"
@@ -306,5 +310,6 @@ def _choices(name: str) -> list[str] | None:
         return list(STOP_RULES)
     return {"execution_choice": ["deepest", "kde"], "mode_weighting": ["decision", "none"],
             "deepest_without_boundary": ["mode", "largest"],
+            "deepest_depth_from": ["margin", "boundary"],
             "retry_choice": ["first", "agreed"],
             "prior": ["auto", "none"]}.get(name)

@@ -6,9 +6,11 @@ from scipy.stats import gaussian_kde
 
 from learning.svm import single_blas_thread
 
-__all__ = ["choose_point", "deepest_point", "still_working", "MIN_POSITIVES", "CHOICES"]
+__all__ = ["choose_point", "deepest_point", "still_working", "MIN_POSITIVES", "CHOICES",
+           "DEPTH_FROM"]
 
 CHOICES = ("kde", "deepest")
+DEPTH_FROM = ("margin", "boundary")
 
 MIN_POSITIVES = 4       # a 3-D density estimate needs more points than dimensions
 
@@ -97,17 +99,22 @@ def _spanned_coordinates(p: np.ndarray, rel_tol: float = 1e-6) -> np.ndarray:
 def deepest_point(points: np.ndarray, decision: np.ndarray, *, tie: float = 0.001,
                   margin: float = 0.0, rate: np.ndarray | None = None,
                   rate_tolerance: float = 1.0, without_boundary: str = "largest",
-                  preferred: np.ndarray | None = None) -> tuple[int, str]:
+                  preferred: np.ndarray | None = None, depth_from: str = "margin"
+                  ) -> tuple[int, str]:
     """Index of the candidate predicted to succeed that lies farthest from every candidate
     predicted to fail (the centre of the largest empty circle of the success region), and a
     reason. Execution noise and localisation error move the finger a few millimetres; this
     point has the most room for them. Candidates within ``tie`` metres of the deepest one are
-    told apart by their decision value. ``margin`` > 0 counts candidates with a decision below it
-    as failures too (the uncertain rim of the region). With no predicted failure among the
-    candidates (no boundary in view) or no predicted success, the largest decision value is
-    taken. ``preferred`` (M,) bool: where some of the predicted successes are preferred
-    (:func:`still_working`), the deepest of those, still measured from every predicted
-    failure."""
+    told apart by their decision value. ``margin`` > 0 takes only candidates with a decision
+    above it (the uncertain rim of the region is not acted at); ``depth_from`` says what the
+    depth is measured from: ``"margin"``, every candidate below the margin (the rim counts as
+    failure too), or ``"boundary"``, every candidate predicted to fail (decision <= 0; where
+    none is in view, as ``"margin"``) — the classifier is most confident where its labels
+    cluster, on the region's boundary, so with ``"margin"`` the deepest point of a confident
+    patch there can still lie at the boundary. With no candidate below the margin (no boundary
+    in view) or no predicted success, the largest decision value is taken. ``preferred`` (M,)
+    bool: where some of the predicted successes are preferred (:func:`still_working`), the
+    deepest of those, still measured from every predicted failure."""
     from scipy.spatial import cKDTree
     points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     decision = np.asarray(decision, dtype=np.float64).reshape(-1)
@@ -119,6 +126,8 @@ def deepest_point(points: np.ndarray, decision: np.ndarray, *, tie: float = 0.00
         positive = decision > 0
     if without_boundary not in ("mode", "largest"):
         raise ValueError(f"without_boundary must be 'mode' or 'largest'; got {without_boundary!r}")
+    if depth_from not in DEPTH_FROM:
+        raise ValueError(f"depth_from must be 'margin' or 'boundary'; got {depth_from!r}")
     best = int(np.argmax(decision))
     if positive.all() and without_boundary == "mode":
         likely = _likely(rate, rate_tolerance, np.arange(len(points)))
@@ -129,7 +138,10 @@ def deepest_point(points: np.ndarray, decision: np.ndarray, *, tie: float = 0.00
             "every candidate predicted to succeed"
         return best, f"{what}: taking the largest decision value {decision[best]:.3f}"
     candidates = np.flatnonzero(positive)
-    depth = cKDTree(points[~positive]).query(points[candidates], k=1)[0]
+    failing = ~positive
+    if depth_from == "boundary" and np.any(decision <= 0):
+        failing = decision <= 0
+    depth = cKDTree(points[failing]).query(points[candidates], k=1)[0]
     note = ""
     if preferred is not None:
         keep = np.asarray(preferred, bool).reshape(-1)[candidates]

@@ -126,6 +126,27 @@ def test_a_text_setting_outside_its_choices_is_a_config_error():
     assert parse_overrides(["execution_choice=kde"]) == {"execution_choice": "kde"}
 
 
+def test_execution_point_measures_depth_as_deepest_depth_from_says():
+    """A region confident (decision above ``deepest_margin``) only in a patch on its rim: with
+    ``deepest_depth_from="margin"`` execution takes the patch's centre, with ``"boundary"``
+    (the default) the patch's point deepest inside the whole region."""
+    from executive.nodes.select import execution_point
+    ys, zs = np.meshgrid(np.arange(-0.05, 0.0501, 0.002), np.arange(-0.05, 0.0501, 0.002))
+    points = np.c_[np.full(ys.size, 0.6), ys.ravel(), zs.ravel()]
+    radius = np.hypot(points[:, 1], points[:, 2])
+    patch = np.hypot(points[:, 1] - 0.024, points[:, 2]) <= 0.01
+    decision = np.where(radius <= 0.03, np.where(patch, 0.9, 0.3), -1.0)
+    rim, _ = execution_point(Settings(deepest_depth_from="margin"), points, decision)
+    deep, _ = execution_point(Settings(), points, decision)
+    assert patch[rim] and patch[deep]
+    assert radius[rim] > 0.02 and radius[deep] < 0.018
+    assert execution_point(Settings(), points, decision,
+                           preferred=np.zeros(len(points), bool))[0] == deep
+    assert parse_overrides(["deepest_depth_from=margin"]) == {"deepest_depth_from": "margin"}
+    with pytest.raises(ConfigError, match="deepest_depth_from must be one of margin, boundary"):
+        parse_overrides(["deepest_depth_from=rim"])
+
+
 def test_execution_point_follows_the_rate_and_boundary_settings():
     """``rate_tolerance`` 1 (the default) ignores the examples' success rate (the plain deepest
     point); 0.2 keeps to the part of the region where they succeeded; ``deepest_without_boundary``

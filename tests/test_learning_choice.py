@@ -205,3 +205,27 @@ def test_deepest_point_prefers_where_it_has_worked_since():
     outside = _disk(points, (0.0, 0.038), 0.004) & (decision < 0)
     assert deepest_point(points, decision, preferred=outside)[0] == plain
     assert deepest_point(points, decision, preferred=np.ones(len(points), bool))[0] == plain
+
+
+def test_deepest_point_measures_depth_from_the_margin_or_from_the_boundary():
+    """A region whose decision exceeds the margin only in a patch on its rim (where the active
+    learner's labels cluster): measured from every candidate below the margin (``"margin"``)
+    the deepest point is the patch's own centre, at the region's edge; measured from the
+    predicted failures (``"boundary"``) it is the patch's point deepest inside the region. With
+    no predicted failure in view, ``"boundary"`` measures from the margin."""
+    from learning.choice import deepest_point
+    points = _wall_grid(half=0.05)
+    region = _disk(points, (0.0, 0.0), 0.03)
+    patch = _disk(points, (0.0, -0.024), 0.01)
+    decision = np.where(region, np.where(patch, 0.9, 0.3), -1.0)
+    rim, _ = deepest_point(points, decision, margin=0.5)
+    deep, reason = deepest_point(points, decision, margin=0.5, depth_from="boundary")
+    assert patch[rim] and patch[deep] and "cm from the nearest predicted failure" in reason
+    assert np.linalg.norm(points[rim, 1:] - [0.0, -0.024]) < 0.003
+    # the patch's inner edge, 1 cm nearer the region's centre than the patch's own
+    assert np.linalg.norm(points[deep, 1:]) < 0.018
+    no_failure = np.where(patch, 0.9, 0.3)
+    assert deepest_point(points, no_failure, margin=0.5, depth_from="boundary")[0] == \
+        deepest_point(points, no_failure, margin=0.5)[0]
+    with pytest.raises(ValueError, match="depth_from must be 'margin' or 'boundary'"):
+        deepest_point(points, decision, depth_from="edge")

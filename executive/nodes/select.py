@@ -38,7 +38,7 @@ def execution_point(settings, points: np.ndarray, decision: np.ndarray,
         tolerance, without_boundary = _deepest_options(settings, retry)
         return deepest_point(points, decision, margin=settings.deepest_margin, rate=rate,
                              rate_tolerance=tolerance, without_boundary=without_boundary,
-                             preferred=preferred)
+                             preferred=preferred, depth_from=settings.deepest_depth_from)
     weighting = settings.mode_weighting
     return choose_point(points, decision, weights=None if weighting == "none" else weighting)
 
