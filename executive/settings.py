@@ -308,8 +308,10 @@ def _choices(name: str) -> list[str] | None:
     if name == "stop_rule":
         from learning.strategies import STOP_RULES
         return list(STOP_RULES)
+    if name == "deepest_depth_from":
+        from learning.choice import DEPTH_FROM
+        return list(DEPTH_FROM)
     return {"execution_choice": ["deepest", "kde"], "mode_weighting": ["decision", "none"],
             "deepest_without_boundary": ["mode", "largest"],
-            "deepest_depth_from": ["margin", "boundary"],
             "retry_choice": ["first", "agreed"],
             "prior": ["auto", "none"]}.get(name)

@@ -127,7 +127,8 @@ def deepest_point(points: np.ndarray, decision: np.ndarray, *, tie: float = 0.00
     if without_boundary not in ("mode", "largest"):
         raise ValueError(f"without_boundary must be 'mode' or 'largest'; got {without_boundary!r}")
     if depth_from not in DEPTH_FROM:
-        raise ValueError(f"depth_from must be 'margin' or 'boundary'; got {depth_from!r}")
+        raise ValueError(f"depth_from must be {' or '.join(map(repr, DEPTH_FROM))}; got "
+                         f"{depth_from!r}")
     best = int(np.argmax(decision))
     if positive.all() and without_boundary == "mode":
         likely = _likely(rate, rate_tolerance, np.arange(len(points)))
