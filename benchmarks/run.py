@@ -1,7 +1,8 @@
 """``python -m benchmarks.run`` (``make bench``): every benchmark, one markdown page.
 
 The world (render and skill execution times), the learning hot path against one render, the
-safety fuzz (how far the tool ever got outside a device's safe zone), and the evaluation's
+safety fuzz (how far the tool ever got outside a device's safe zone), the arm check's accuracy
+on a drifted arm (and a picture of one check), and the evaluation's
 headline numbers (a small evaluation, or ``--evaluation DIR`` to summarise a full
 one). Prints the page and writes it to ``--out`` (default ``out/bench/results.md``).
 ``--soak KILLS`` adds the kill -9 soak of training (:mod:`benchmarks.bench_soak`).
@@ -62,6 +63,14 @@ def main(argv: list[str] | None = None) -> int:
     sections += ["## Safety fuzz (the tool's true excursion outside the safe zone)", "",
                  f"`python -m benchmarks.bench_safety --home {args.home}`", "",
                  bench_safety.to_markdown(bench_safety.fuzz(args.home)), ""]
+    print("arm check …", flush=True)
+    from benchmarks import bench_arm_check
+    picture = Path(args.out).parent / "armcheck.png"
+    sections += ["## Arm check (a drifted arm seen by the head camera)", "",
+                 f"`python -m benchmarks.bench_arm_check --home {args.home} --drifts 2 "
+                 f"--picture {picture}`", "",
+                 bench_arm_check.to_markdown(bench_arm_check.run(
+                     [args.home], count=2, picture=picture, progress=None)), ""]
     if args.soak:
         print("kill -9 soak …", flush=True)
         from benchmarks import bench_soak

@@ -16,6 +16,7 @@ from py_trees.composites import Selector, Sequence as Seq
 from py_trees.decorators import FailureIsSuccess, Inverter, Retry
 
 from executive.nodes import Act, NavToDevice, Perceive, Record, SelectPoint, Verify
+from executive.nodes.armcheck import CheckArm
 from executive.nodes.conditions import (FarFromBelief, MovedTheDevice, NewStopWhenMoved,
                                         NotLocated, ResolveBelief, StoppedBySafety,
                                         WrongStateSuspected)
@@ -71,7 +72,7 @@ def good_stop(device: str, skill: str, drives: int = GOOD_STOP_DRIVES,
 def retry_after_failure(device: str, skill: str, tries: int, strategy: str = "mode",
                         origin: str = "", when_converged: str = "closest",
                         params: dict | None = None, repark: bool = False,
-                        env: BuildEnv | None = None) -> Retry:
+                        env: BuildEnv | None = None, check_arm: bool = False) -> Retry:
     """Act; on failure the negative is recorded and the classifier refit, and the next point is
     chosen from the same capture — up to ``tries`` executions. SUCCESS on the first success.
 
@@ -87,9 +88,12 @@ def retry_after_failure(device: str, skill: str, tries: int, strategy: str = "mo
     longer is.
     With both, that look is taken from a new stop (``repark_when_moved``), and a complement the
     safety limits refused is tried again from a new stop, up to ``MOVED_CHECK_STOPS`` stops in
-    all: the refusal says nothing about the device."""
+    all: the refusal says nothing about the device.
+    With ``check_arm``, every failed try is followed by :class:`~executive.nodes.armcheck.CheckArm`
+    (with the settings' ``arm_check`` on): the tool held in front of the device, where the
+    camera sees it, and the arm's calibration corrected when it is off."""
     one = attempt(device, skill, strategy, origin, when_converged, params)
-    if not repark and env is None:
+    if not repark and env is None and not check_arm:
         return Retry(f"retry {skill} (≤{tries} tries)", one, num_failures=tries)
 
     def drive_again():   # before any capture: a new one forgets the try's outcome
@@ -139,10 +143,12 @@ def retry_after_failure(device: str, skill: str, tries: int, strategy: str = "mo
                         memory=True, children=[NotLocated(device=device, skill=skill),
                                                NavToDevice(device=device), fresh_look(),
                                                good_stop(device, skill)]))
+    after = [CheckArm(device=device, skill=skill)] if check_arm else []
+    if ways:
+        after.append(FailureIsSuccess("seen why", Selector("why?", memory=True, children=ways)))
     one = Selector(f"{skill}, else see why", memory=True, children=[
         one, Seq("after the failed try", memory=True, children=[
-            FailureIsSuccess("seen why", Selector("why?", memory=True, children=ways)),
-            Failure(name="tried again next")])])
+            *after, Failure(name="tried again next")])])
     return Retry(f"retry {skill} (≤{tries} tries)", one, num_failures=tries)
 
 
@@ -197,15 +203,17 @@ def check_belief(env: BuildEnv, device: str, skill: str,
 def retry_with_belief_check(env: BuildEnv, device: str, skill: str, tries: int,
                             strategy: str = "mode", origin: str = "", purpose: str = "runtime",
                             params: dict | None = None, repark: bool = False,
-                            check_when_moved: bool = False) -> Selector:
+                            check_when_moved: bool = False, check_arm: bool = False
+                            ) -> Selector:
     """:func:`retry_after_failure`; when every try failed, :func:`check_belief` and, if the
-    device was in the other state, ``tries`` more from a fresh capture. ``repark`` and
-    ``check_when_moved`` (the complement once after a try that moved the device) as there."""
+    device was in the other state, ``tries`` more from a fresh capture. ``repark``,
+    ``check_arm`` and ``check_when_moved`` (the complement once after a try that moved the
+    device) as there."""
     moved = env if check_when_moved else None
     return Selector(f"{skill}, else check the belief", memory=True, children=[
         retry_after_failure(device, skill, tries, strategy, origin, params=params,
-                            repark=repark, env=moved),
+                            repark=repark, env=moved, check_arm=check_arm),
         Seq(f"belief corrected: {skill} again", memory=True, children=[
             check_belief(env, device, skill, streak=(1, 1), purpose=purpose, origin=origin),
             retry_after_failure(device, skill, tries, strategy, origin, params=params,
-                                repark=repark, env=moved)])])
+                                repark=repark, env=moved, check_arm=check_arm)])])

@@ -273,14 +273,15 @@ def operate(env: BuildEnv, device: str, skill: str, tries: int = 3,
     fresh capture (``look_again_when_moved``). With the settings' ``repark_shift`` a stop that
     left the device farther than that from where the pose belief put it is driven again before
     a try (:func:`~executive.retrying.good_stop`). When every try failed, the belief about the
-    device is checked (:func:`retry_with_belief_check`). Every operation writes one run record
-    to the store."""
+    device is checked (:func:`retry_with_belief_check`). After every failed try the arm's
+    calibration is checked by the camera (the settings' ``arm_check``). Every operation writes
+    one run record to the store."""
     act = Seq(f"operate {device}: {skill}", memory=True, children=[
         NavToDevice(device=device),
         Perceive(device=device, skill=skill, purpose="runtime"),
         good_stop(device, skill),
         retry_with_belief_check(env, device, skill, tries, strategy, params=params,
-                                repark=True, check_when_moved=True)])
+                                repark=True, check_when_moved=True, check_arm=True)])
     if skip_if_done:
         act = Selector(f"{skill} on {device} unless done", memory=True, children=[
             AlreadyDone(device=device, skill=skill), act])

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from executive.armcheck import ArmCalibration, CalibratedRobot
 from executive.robots import RobotPlugin
 from executive.settings import Settings
 from learning.errors import StoreError
@@ -81,8 +82,14 @@ class Session:
             self._models = self.settings.models(self.store)
         return self._models
 
+    arm: ArmCalibration = field(default_factory=ArmCalibration)
+    """The arm's calibration as the head camera measured it this session (``arm_check``)."""
+
     def handles(self) -> dict[str, Any]:
-        return dict(robot=self.robot, store=self.store, models=self.models,
+        robot = self.robot
+        if robot is not None and self.settings.arm_check:
+            robot = CalibratedRobot(robot, self.arm)
+        return dict(robot=robot, store=self.store, models=self.models,
                     registry=self.registry, home=self.home, rng=self.rng,
                     settings=self.settings, rate=self.rate)
 

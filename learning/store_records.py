@@ -16,7 +16,8 @@ ORIGINS = ("tour", "practice", "runtime", "evaluation", "dataset", "manual")
 
 STATUSES = ("ok", "wrong_state")
 """An example's status: ``ok`` (a label the classifier learns from) or ``wrong_state`` (a failure
-caused by the device being in the other state — kept for the record, never trained on)."""
+that says nothing about where the skill works — the device was in the other state, or the arm
+check found the arm off right after it — kept for the record, never trained on)."""
 
 RUN_OUTCOMES = ("success", "failure", "already_done", "fault", "interrupted")
 

@@ -11,6 +11,10 @@ Frames: the *map* frame is the home's fixed frame; the *base* frame moves with t
 (x forward, y left, z up, origin on the floor under the base centre). Everything a skill sees or
 commands is in the base frame. The robot does not know its true map pose: ``estimated_pose``
 is its belief, which after navigation differs from the truth by the navigation error.
+
+Optional: a robot that can say where its tool's solid parts are — ``tool_boxes()``, a list of
+``(T_base_box (4, 4), half_extents (3,))`` as its encoders place them — lets the executive check
+the arm's calibration with the head camera (``executive.armcheck``); without it no check is made.
 """
 from __future__ import annotations
 

@@ -188,6 +188,7 @@ def test_retry_after_failure_records_and_reselects_from_the_same_capture(session
                                   "nav_to_device", "perceive",
                                   "far_from_belief",        # repark_shift is off
                                   "select_point", "act", "record", "verify",
+                                  "check_arm",              # the stand-in robot has no calibration: none
                                   "moved_the_device",       # an ordinary miss: no check
                                   "stopped_by_safety",      # nor a new stop
                                   "not_located",            # the capture found the device

@@ -275,6 +275,28 @@ class Arm:
         """The tool tip in the base frame (exact encoders relative to the true base)."""
         return self._to_base(self._tip_map())
 
+    def tool_boxes(self) -> list[tuple[np.ndarray, np.ndarray]]:
+        """The tool's solid parts as boxes ``(T_base_box (4, 4), half_extents (3,))``, where
+        the encoders put them (the palm, then the two fingers)."""
+        cfg, c = self.config, self.client
+        g, t, W = cfg.max_opening, cfg.finger_thickness, cfg.finger_width
+        T_base_map = np.linalg.inv(self._T_map_base())
+        palm_half = np.array([0.01, W / 2 + 0.005, g / 2 + t + 0.004])
+        pos, quat = p.getBasePositionAndOrientation(self.tool, physicsClientId=c)
+        parts = [(pos, quat, np.array([-palm_half[0], 0.0, 0.0]), palm_half)]
+        for link in (UPPER, LOWER):
+            state = p.getLinkState(self.tool, link, computeForwardKinematics=True,
+                                   physicsClientId=c)
+            parts.append((state[4], state[5], np.zeros(3),
+                          np.array([cfg.finger_length / 2, W / 2, t / 2])))
+        boxes = []
+        for position, orientation, centre, half in parts:
+            T = np.eye(4)
+            T[:3, :3] = np.array(p.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+            T[:3, 3] = np.asarray(position) + T[:3, :3] @ centre
+            boxes.append((T_base_map @ T, half))
+        return boxes
+
     def gripper_opening(self) -> float:
         """Gap between the fingers in metres (≈ 0 when closed on nothing)."""
         q = [p.getJointState(self.tool, link, physicsClientId=self.client)[0]

@@ -130,6 +130,10 @@ class SimRobot:
     def tool_position(self) -> np.ndarray:
         return self._arm.tool_position()
 
+    def tool_boxes(self) -> list[tuple[np.ndarray, np.ndarray]]:
+        """Optional capability: the tool's parts as boxes (base frame), as the encoders say."""
+        return self._arm.tool_boxes()
+
     def gripper_opening(self) -> float:
         return self._arm.gripper_opening()
 

@@ -75,6 +75,14 @@ class MiscalibratedRobot:
     def reachable(self, point) -> bool:
         return self._robot.reachable(np.asarray(point, float) + self.offset)
 
+    def tool_boxes(self):
+        boxes = []
+        for T, half in self._robot.tool_boxes():
+            T = np.array(T, float)
+            T[:3, 3] -= self.offset
+            boxes.append((T, half))
+        return boxes
+
     def __getattr__(self, name: str):
         return getattr(self._robot, name)
 
