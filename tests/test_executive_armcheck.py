@@ -130,3 +130,30 @@ def test_a_robot_that_does_not_report_its_tool_is_not_checked(tmp_path):
     assert result.ok
     assert "does not report its tool" in node.feedback_message
     assert not np.any(calibration.offset)
+
+
+def test_each_lifelong_run_meets_the_drift_afresh_and_leaves_the_calibration_as_it_was(
+        monkeypatch):
+    """run_adaptation drifts the arm for its own trials only: the arm check's correction starts
+    from none in each run (the run with learning comes after the one without) and is dropped
+    when the drift ends."""
+    from types import SimpleNamespace
+
+    import executive.evaluation.lifelong as lifelong
+    from executive.evaluation.trials import TrialSpec
+    seen = []
+
+    def trial(session, spec, **kwargs):
+        assert isinstance(session.robot, MiscalibratedRobot)
+        seen.append(np.array(session.arm.offset))
+        session.arm.correct([0.0, 0.0, -0.02])          # what a check would have measured
+        return SimpleNamespace(success=True, tries=1, to_dict=lambda: {"success": True})
+    monkeypatch.setattr(lifelong, "run_trial", trial)
+    before = ArmCalibration()
+    session = SimpleNamespace(robot=object(), arm=before)
+    plan = [TrialSpec("d", "on", 1000 + i, 0, i) for i in range(2)]
+    for learn in (False, True):
+        lifelong.run_adaptation(session, plan, kind="rocker", pair=("on", "off"), tries=3,
+                                offset=[0.0, 0.0, -0.02], learn=learn)
+        assert session.arm is before and not np.any(before.offset)
+    assert [np.linalg.norm(o) for o in seen] == pytest.approx([0.0, 0.02, 0.0, 0.02])

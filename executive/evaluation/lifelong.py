@@ -36,9 +36,15 @@ def trials_to_recover(first_try: list[bool], window: int, rate: float = 0.9) -> 
 
 def run_adaptation(session, plan, *, kind: str, pair, tries: int, offset, learn: bool,
                    progress=None) -> list[dict]:
-    """Run ``plan`` with the arm miscalibrated by ``offset``; keep the data when ``learn``."""
-    robot = session.robot
+    """Run ``plan`` with the arm miscalibrated by ``offset``; keep the data when ``learn``.
+
+    The drift begins with the run and ends with it: the arm check's correction (``arm_check``)
+    starts from none and what it measured is dropped afterwards, so a second run (with
+    learning, after the one without) meets the drift afresh."""
+    from executive.armcheck import ArmCalibration
+    robot, calibration = session.robot, session.arm
     session.robot = MiscalibratedRobot(robot, offset)
+    session.arm = ArmCalibration()
     method = "adapt, learning" if learn else "adapt, no learning"
     results = []
     try:
@@ -50,5 +56,5 @@ def run_adaptation(session, plan, *, kind: str, pair, tries: int, offset, learn:
                 progress(f"{method}: trial {len(results)}/{len(plan)} "
                          f"{'ok' if result.success else 'FAILED'} in {result.tries}")
     finally:
-        session.robot = robot
+        session.robot, session.arm = robot, calibration
     return results

@@ -198,7 +198,10 @@ def write_report(out: str | Path, results: list[dict] | None = None, *, command:
                             "After training, the arm's calibration is shifted (every tool "
                             "target lands the offset away) and the device is operated again; "
                             "with runtime learning every outcome stays in the store, without "
-                            "it each trial's data is discarded.", ""] + _adaptation(results)
+                            "it each trial's data is discarded. The arm check (`arm_check`, on "
+                            "by default), which corrects the arm's commands by what the camera "
+                            "sees, is not runtime learning: when on, it acts in both runs, each "
+                            "starting with no correction.", ""] + _adaptation(results)
     lines += ["", "## Pictures", ""]
     for r in results:
         for pic in r.pictures.pictures if r.pictures is not None else ():
