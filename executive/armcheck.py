@@ -1,4 +1,4 @@
-"""The arm's calibration as the head camera sees it: :class:`ArmCalibration`, :class:`CalibratedRobot`.
+"""The arm's calibration as the head camera sees it: ArmCalibration, CalibratedRobot.
 
 An arm whose calibration drifted lands every commanded point a few centimetres from where it is
 meant to go, and its encoders still report the commanded place. The head camera sees where the

@@ -132,8 +132,8 @@ class Settings:
     drifted) and fits on the older examples moved by it (``learning.drift``);
     ``training_window`` (0: all)
     fits on the newest ``training_window // 2`` successes and as many failures only.
-    ``arm_check`` (paper: off; ours on): after every failed execution try the tool is held in free space
-    ``arm_check_standoff`` m in front of the device and the head camera finds it
+    ``arm_check`` (paper: off; ours on): after every failed execution try the tool is held in
+    free space ``arm_check_standoff`` m in front of the device and the head camera finds it
     (``perception.toolsight``); when it is at least ``arm_check_min`` m from where the arm says,
     the arm's calibration is corrected by that much for every later command
     (``executive.armcheck``) and the failed try is kept out of training.
@@ -280,8 +280,8 @@ def parse_overrides(items) -> dict[str, Any]:
 
 _AT_LEAST = {"candidates_practice": 2, "candidates_runtime": 2, "pca_components": 1,
              "labels_per_visit": 1, "stable_labels": 1, "min_per_class": 1}
-_POSITIVE = {"arm_check_standoff", "tour_sigma", "max_reference_offset", "localize_search", "localize_refine",
-             "geometry_length", "runtime_sigma_scale", "prior_half"}
+_POSITIVE = {"tour_sigma", "max_reference_offset", "localize_search", "localize_refine",
+             "geometry_length", "runtime_sigma_scale", "prior_half", "arm_check_standoff"}
 _BETWEEN = {"stable_kappa": (-1.0, 1.0), "supersede_factor": (0.0, 1.0)}
 _ANY_NUMBER = {"deepest_margin", "rate_tolerance", "retry_rate_tolerance"}
 

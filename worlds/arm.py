@@ -89,6 +89,7 @@ class Arm:
         L, W, t, g = cfg.finger_length, cfg.finger_width, cfg.finger_thickness, cfg.max_opening
         palm_half = [0.01, W / 2 + 0.005, g / 2 + t + 0.004]
         finger_half = [L / 2, W / 2, t / 2]
+        self._part_halves = (np.array(palm_half), np.array(finger_half))
         finger_col = p.createCollisionShape(p.GEOM_BOX, halfExtents=finger_half,
                                             physicsClientId=c)
         finger_vis = p.createVisualShape(p.GEOM_BOX, halfExtents=finger_half,
@@ -278,17 +279,15 @@ class Arm:
     def tool_boxes(self) -> list[tuple[np.ndarray, np.ndarray]]:
         """The tool's solid parts as boxes ``(T_base_box (4, 4), half_extents (3,))``, where
         the encoders put them (the palm, then the two fingers)."""
-        cfg, c = self.config, self.client
-        g, t, W = cfg.max_opening, cfg.finger_thickness, cfg.finger_width
+        c = self.client
+        palm_half, finger_half = self._part_halves
         T_base_map = np.linalg.inv(self._T_map_base())
-        palm_half = np.array([0.01, W / 2 + 0.005, g / 2 + t + 0.004])
         pos, quat = p.getBasePositionAndOrientation(self.tool, physicsClientId=c)
         parts = [(pos, quat, np.array([-palm_half[0], 0.0, 0.0]), palm_half)]
         for link in (UPPER, LOWER):
             state = p.getLinkState(self.tool, link, computeForwardKinematics=True,
                                    physicsClientId=c)
-            parts.append((state[4], state[5], np.zeros(3),
-                          np.array([cfg.finger_length / 2, W / 2, t / 2])))
+            parts.append((state[4], state[5], np.zeros(3), finger_half))
         boxes = []
         for position, orientation, centre, half in parts:
             T = np.eye(4)

@@ -32,15 +32,14 @@ class CheckArm(GeneratorNode):
     Stows the tool, captures, moves the tool (guarded by the device's safe zone; as the
     built-in skills do, in at ``STANDOFF_X`` in front of the base, then straight forward,
     stopping at any contact) to the first reachable of :func:`check_points`, captures again
-    and stows it; ``perception.toolsight.locate_tool``
-    compares where the camera saw the tool with where the arm says it is. A difference of at
-    least the settings' ``arm_check_min`` is added to the robot's arm calibration
-    (:class:`executive.armcheck.CalibratedRobot`), which every later command of the session
-    goes through, and the failed try just recorded is marked ``wrong_state`` (kept, never
-    trained on: it failed because the arm was off, not because of where it was aimed). Always
-    SUCCESS (what it found is the message); it does nothing with the
-    settings' ``arm_check`` off or a robot that does not report its tool's parts
-    (``tool_boxes``).
+    and stows it; ``perception.toolsight.locate_tool`` compares where the camera saw the tool
+    with where the arm says it is. A difference of at least the settings' ``arm_check_min`` is
+    added to the robot's arm calibration (:class:`executive.armcheck.CalibratedRobot`), which
+    every later command of the session goes through, and the failed try just recorded is
+    marked ``wrong_state`` (kept, never trained on: it failed because the arm was off, not
+    because of where it was aimed). Always SUCCESS (what it found is the message); it does
+    nothing with the settings' ``arm_check`` off or a robot that does not report its tool's
+    parts (``tool_boxes``).
     """
 
     kind = "check_arm"
@@ -108,10 +107,10 @@ class CheckArm(GeneratorNode):
         newest = store.newest_id(device, skill)
         marked = store.mark_wrong_state(device, skill, after_id=newest - 1,
                                         before_id=newest + 1) if newest else 0
+        kept_out = "; the failed try marked wrong_state (kept, never trained on)"
         return (f"arm check: the tool is {off * 100:.1f} cm off ({shown} cm; "
                 f"{sighting.reason}); the arm's commands are corrected by "
-                f"{np.round(calibration.offset * 100, 1).tolist()} cm"
-                f"{'; the failed try marked wrong_state (kept, never trained on)' if marked else ''}")
+                f"{np.round(calibration.offset * 100, 1).tolist()} cm{kept_out if marked else ''}")
 
     def finish(self, value: Any) -> Status:
         return self.succeed(str(value))
