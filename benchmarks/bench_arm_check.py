@@ -80,12 +80,10 @@ def _watch(path: Path) -> None:
 
 def _picture(path: Path, before, after, boxes, found) -> None:
     import cv2
-    from perception.toolsight import MIN_CHANGE, draw_tool
+    from perception.toolsight import changed_pixels, draw_tool
     h, w = after.depth.shape
     image = after.rgb.copy()
-    seen = np.zeros(h * w, bool)
-    a, b = np.asarray(after.depth, float).ravel(), np.asarray(before.depth, float).ravel()
-    seen[np.isfinite(a) & (~np.isfinite(b) | (b - a >= MIN_CHANGE))] = True
+    seen = changed_pixels(before, after)
     flat = image.reshape(-1, 3)
     flat[seen] = (0.5 * flat[seen] + 0.5 * np.array([230, 60, 60])).astype(np.uint8)
 

@@ -55,12 +55,8 @@ class CalibratedRobot:
         return np.asarray(self._robot.tool_position(), float) + self.calibration.offset
 
     def tool_boxes(self):
-        boxes = []
-        for T, half in self._robot.tool_boxes():
-            T = np.array(T, float)
-            T[:3, 3] += self.calibration.offset
-            boxes.append((T, half))
-        return boxes
+        from perception.toolsight import moved_boxes
+        return moved_boxes(self._robot.tool_boxes(), self.calibration.offset)
 
     def __getattr__(self, name: str):
         return getattr(self._robot, name)

@@ -11,7 +11,18 @@ from perception.frame import Frame
 if TYPE_CHECKING:
     import open3d as o3d
 
-__all__ = ["RegisteredCloud", "project_points"]
+__all__ = ["RegisteredCloud", "project_points", "back_project"]
+
+
+def back_project(frame: Frame, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+    """The base-frame points (N, 3) that pixels (``rows``, ``cols``) of ``frame`` see at their
+    depth (pixel centres at integers)."""
+    z = np.asarray(frame.depth)[rows, cols].astype(np.float64)
+    K = np.asarray(frame.K, dtype=np.float64)
+    x = (cols - K[0, 2]) * z / K[0, 0]
+    y = (rows - K[1, 2]) * z / K[1, 1]
+    T = np.asarray(frame.T_base_cam, dtype=np.float64)
+    return np.stack([x, y, z], axis=1) @ T[:3, :3].T + T[:3, 3]
 
 
 class RegisteredCloud:
@@ -45,18 +56,12 @@ class RegisteredCloud:
         if depth.ndim != 2 or np.shape(frame.rgb)[:2] != depth.shape:
             raise PerceptionError(f"frame {frame.frame_id or '(no id)'}: depth {depth.shape} is "
                                   f"not registered to rgb {np.shape(frame.rgb)}")
-        K = np.asarray(frame.K, dtype=np.float64)
         rows, cols = np.nonzero(np.isfinite(depth) & (depth > 0))
         if rows.size == 0:
             raise PerceptionError(f"empty point cloud: frame {frame.frame_id or '(no id)'} has no "
                                   f"valid depth in its {depth.shape[1]}x{depth.shape[0]} image")
-        z = depth[rows, cols]
-        x = (cols - K[0, 2]) * z / K[0, 0]
-        y = (rows - K[1, 2]) * z / K[1, 1]
-        T = np.asarray(frame.T_base_cam, dtype=np.float64)
-        cam = np.stack([x, y, z], axis=1)
-        base = cam @ T[:3, :3].T + T[:3, 3]
-        return cls(base, np.stack([cols, rows], axis=1), frame_id=frame.frame_id)
+        return cls(back_project(frame, rows, cols), np.stack([cols, rows], axis=1),
+                   frame_id=frame.frame_id)
 
     def __len__(self) -> int:
         return len(self.points)

@@ -14,9 +14,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from perception.cloud import back_project
 from perception.frame import Frame
 
-__all__ = ["ToolSighting", "locate_tool", "draw_tool", "distance_to_tool"]
+__all__ = ["ToolSighting", "locate_tool", "draw_tool", "distance_to_tool", "moved_boxes",
+           "changed_pixels", "MIN_CHANGE"]
 
 MIN_CHANGE = 0.01
 """Metres a pixel's depth must come nearer between the captures to count as the tool."""
@@ -40,6 +42,16 @@ class ToolSighting:
         return self.offset is not None
 
 
+def moved_boxes(boxes, offset) -> list[tuple[np.ndarray, np.ndarray]]:
+    """``boxes`` (``(T_base_box, half_extents)`` pairs) translated by ``offset`` (base frame)."""
+    out = []
+    for T, half in boxes:
+        T = np.array(T, float)
+        T[:3, 3] += np.asarray(offset, float)
+        out.append((T, np.asarray(half, float)))
+    return out
+
+
 def draw_tool(boxes, frame: Frame, offset=(0.0, 0.0, 0.0)) -> tuple[np.ndarray, np.ndarray]:
     """The tool as ``frame``'s camera would see it: ``boxes`` (``(T_base_box, half_extents)``
     pairs, base frame) moved by ``offset``, ray-cast through every pixel near them. Returns the
@@ -47,11 +59,7 @@ def draw_tool(boxes, frame: Frame, offset=(0.0, 0.0, 0.0)) -> tuple[np.ndarray, 
     K = np.asarray(frame.K, float)
     T_base_cam = np.asarray(frame.T_base_cam, float)
     T_cam_base = np.linalg.inv(T_base_cam)
-    moved = []
-    for T, half in boxes:
-        T = np.array(T, float)
-        T[:3, 3] += np.asarray(offset, float)
-        moved.append((T, np.asarray(half, float)))
+    moved = moved_boxes(boxes, offset)
     corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
     cam = np.concatenate([(corners * h) @ T[:3, :3].T + T[:3, 3] for T, h in moved])
     cam = cam @ T_cam_base[:3, :3].T + T_cam_base[:3, 3]
@@ -97,22 +105,13 @@ def distance_to_tool(points: np.ndarray, boxes) -> np.ndarray:
     return best
 
 
-def _changed_pixels(before: Frame, after: Frame, min_change: float) -> np.ndarray:
+def changed_pixels(before: Frame, after: Frame, min_change: float = MIN_CHANGE) -> np.ndarray:
     """Flat indices of the pixels that came at least ``min_change`` nearer (or appeared)."""
     a = np.asarray(after.depth, float)
     b = np.asarray(before.depth, float)
     valid = np.isfinite(a) & (a > 0)
     nearer = valid & (~np.isfinite(b) | (b - a >= min_change))
     return np.flatnonzero(nearer.ravel())
-
-
-def _back_project(frame: Frame, flat: np.ndarray) -> np.ndarray:
-    rows, cols = np.divmod(flat, frame.width)
-    z = np.asarray(frame.depth, float)[rows, cols]
-    K = np.asarray(frame.K, float)
-    cam = np.stack([(cols - K[0, 2]) * z / K[0, 0], (rows - K[1, 2]) * z / K[1, 1], z], 1)
-    T = np.asarray(frame.T_base_cam, float)
-    return cam @ T[:3, :3].T + T[:3, 3]
 
 
 def locate_tool(before: Frame, after: Frame, boxes, *, min_change: float = MIN_CHANGE,
@@ -129,8 +128,8 @@ def locate_tool(before: Frame, after: Frame, boxes, *, min_change: float = MIN_C
     if np.shape(before.depth) != np.shape(after.depth):
         raise ValueError(f"captures of different sizes: {np.shape(before.depth)} and "
                          f"{np.shape(after.depth)}")
-    changed = _changed_pixels(before, after, min_change)
-    seen_points = _back_project(after, changed)
+    changed = changed_pixels(before, after, min_change)
+    seen_points = back_project(after, *np.divmod(changed, after.width))
     drawn, _ = draw_tool(boxes, after)
     if len(drawn) < min_pixels:
         return ToolSighting(None, 0, len(drawn), 0.0, f"the tool would cover only {len(drawn)} "

@@ -76,12 +76,8 @@ class MiscalibratedRobot:
         return self._robot.reachable(np.asarray(point, float) + self.offset)
 
     def tool_boxes(self):
-        boxes = []
-        for T, half in self._robot.tool_boxes():
-            T = np.array(T, float)
-            T[:3, 3] -= self.offset
-            boxes.append((T, half))
-        return boxes
+        from perception.toolsight import moved_boxes
+        return moved_boxes(self._robot.tool_boxes(), -self.offset)
 
     def __getattr__(self, name: str):
         return getattr(self._robot, name)
