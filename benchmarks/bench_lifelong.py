@@ -19,12 +19,12 @@ import statistics
 import tempfile
 from pathlib import Path
 
-__all__ = ["run_draw", "run", "to_markdown", "main"]
+__all__ = ["trained_copy", "run_draw", "run", "to_markdown", "main"]
 
 WINDOW = 10
 
 
-def _trained_copy(store: Path, folder: Path) -> Path:
+def trained_copy(store: Path, folder: Path) -> Path:
     """A copy of ``store`` without the evaluation's trial examples (its state after training)."""
     target = folder / store.name
     for suffix in ("", "-wal", "-shm"):
@@ -77,7 +77,7 @@ def run(folder: Path, seeds, *, trials: int = 20, offset=None, compare: dict | N
         for seed in seeds:
             for name, method in conditions.items():
                 with tempfile.TemporaryDirectory() as tmp:
-                    first = run_draw(_trained_copy(store, Path(tmp)), config, seed,
+                    first = run_draw(trained_copy(store, Path(tmp)), config, seed,
                                      trials=trials, offset=drift, method=method)
                 row = {"device": store.stem.replace("__", "/"), "seed": seed, "condition": name,
                        "first": first,

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 __all__ = ["strategy_registry", "make_strategy", "build_query", "learning_strategy_names",
-           "StrategyChoices"]
+           "StrategyChoices", "widens"]
 
 
 @functools.lru_cache(maxsize=1)
@@ -50,16 +50,19 @@ class StrategyChoices(Sequence):
 
 
 def make_strategy(name: str, settings: Any, handles: dict[str, Any] | None = None, *,
-                  borrowed: bool = False):
+                  borrowed: bool = False, widen: bool = True):
     """An instance of strategy ``name`` with the run's settings for the built-ins' options;
     ``borrowed``: the classifier also learns from other devices' examples (fewer own labels of
     each class are then enough before the stop rule may end learning, and the tour's explore
-    looks for successes once the borrowed boundary keeps failing: ``seek_success``)."""
+    looks for successes once the borrowed boundary keeps failing: ``seek_success``);
+    ``widen``: ``active`` probes the success region before it stops (:func:`widens`)."""
     options: dict[str, Any] = {}
     if name == "active":
         minimum = settings.prior_min_per_class if borrowed else settings.min_per_class
         options = dict(stop=settings.stop_rule, min_per_class=minimum,
-                       stable_labels=settings.stable_labels, stable_kappa=settings.stable_kappa)
+                       stable_labels=settings.stable_labels, stable_kappa=settings.stable_kappa,
+                       widen_depth=settings.widen_depth if widen else 0.0,
+                       widen_step=settings.widen_step)
     elif name == "explore":
         options = dict(spacing=settings.explore_spacing, seek_success=borrowed)
     options.update(getattr(settings, "strategy_options", {}).get(name, {}))
@@ -70,14 +73,28 @@ def build_query(handles: dict[str, Any], device: str, skill: str, capture, untri
     """What a strategy sees of the untried candidates ``untried`` of ``capture``."""
     from learning.strategies import Query
     store, models = handles["store"], handles["models"]
-    positions = tried = None
+    positions = tried = labels = None
     geometry = capture.geometry
     if geometry is not None:
         positions = geometry[untried]
-        tried = tried_positions(store, device, skill)
+        tried, labels = tried_positions(store, device, skill, with_labels=True)
     return Query(np.asarray(capture.features)[untried], handles["rng"],
                  models.get(device, skill), store.counts(device, skill), positions, tried,
-                 lambda k: models.earlier(device, skill, k))
+                 lambda k: models.earlier(device, skill, k), labels)
+
+
+def widens(handles: dict[str, Any], device: str) -> bool:
+    """Whether learning on ``device`` probes its success regions before it stops: its kind is
+    in the settings' ``widen_kinds`` (every kind when that is empty, or when the store does not
+    know the device)."""
+    kinds = handles["settings"].widen_kinds
+    if not kinds:
+        return True
+    from learning.errors import StoreError
+    try:
+        return handles["store"].device(device).kind in kinds
+    except StoreError:
+        return True
 
 
 def borrows(handles: dict[str, Any], device: str, skill: str) -> bool:
@@ -85,9 +102,13 @@ def borrows(handles: dict[str, Any], device: str, skill: str) -> bool:
     return len(handles["models"].borrowed(device, skill)) > 0
 
 
-def tried_positions(store, device: str, skill: str) -> np.ndarray:
+def tried_positions(store, device: str, skill: str, *, with_labels: bool = False):
     """Where the skill was tried on the device, relative to the located reference of each try's
-    capture (examples without a located reference are left out)."""
-    points, references, _ = store.example_positions(device, skill)
+    capture (examples without a located reference are left out); ``with_labels``: and whether
+    it succeeded there, as a second array."""
+    points, references, labels = store.example_positions(device, skill)
     geometry = points - references
-    return geometry[np.all(np.isfinite(geometry), axis=1)]
+    located = np.all(np.isfinite(geometry), axis=1)
+    if with_labels:
+        return geometry[located], np.asarray(labels)[located].astype(bool)
+    return geometry[located]

@@ -89,7 +89,16 @@ class Settings:
     change the predictions for this view's candidates: Cohen's κ ≥ ``stable_kappa``), either only
     once each class has ``min_per_class`` labels; ``tour_strategy`` — ``"random"`` (the paper)
     or ``"explore"`` (prior draws never within ``explore_spacing`` m of an earlier try);
-    ``strategy_options``: extra keyword arguments per registered strategy name.
+    ``strategy_options``: extra keyword arguments per registered strategy name;
+    ``widen_depth`` (0: the paper, off; ours 0.02 m): where the stop rule would end learning,
+    one more label first while the predicted success region holds no point that far from every
+    predicted failure: a candidate predicted to fail, ½–1 ``widen_step`` from a labelled
+    success and farther from every labelled failure than any success so far (or
+    ``widen_depth`` from them), the farthest such (``learning.widening``: active learning
+    labels the edge of the success region, and the classifier predicts failure wherever it has
+    no label near); only on devices of the kinds in ``widen_kinds`` (empty: every kind) — the
+    default leaves drawers out: their handles are small regions, bounded all round, where the
+    probes cost labels and bought no first tries (BENCHMARKS.md, session 17).
 
     Where to act: ``execution_choice`` — ``"kde"`` (the paper: the density mode of the
     positively classified candidates, weighted as ``mode_weighting`` says: ``"decision"`` or
@@ -168,6 +177,9 @@ class Settings:
     stable_labels: int = 3
     stable_kappa: float = 0.9
     min_per_class: int = 5
+    widen_depth: float = 0.02
+    widen_step: float = 0.015
+    widen_kinds: tuple = ("rocker", "toggle")
     tour_strategy: str = "explore"
     tour_on_device: bool = True
     tour_near_handoff: bool = True
@@ -281,7 +293,8 @@ def parse_overrides(items) -> dict[str, Any]:
 _AT_LEAST = {"candidates_practice": 2, "candidates_runtime": 2, "pca_components": 1,
              "labels_per_visit": 1, "stable_labels": 1, "min_per_class": 1}
 _POSITIVE = {"tour_sigma", "max_reference_offset", "localize_search", "localize_refine",
-             "geometry_length", "runtime_sigma_scale", "prior_half", "arm_check_standoff"}
+             "geometry_length", "runtime_sigma_scale", "prior_half", "arm_check_standoff",
+             "widen_step"}
 _BETWEEN = {"stable_kappa": (-1.0, 1.0), "supersede_factor": (0.0, 1.0)}
 _ANY_NUMBER = {"deepest_margin", "rate_tolerance", "retry_rate_tolerance"}
 

@@ -44,7 +44,8 @@ class Query:
     fitted classifier (None before the skill has a success and a failure); ``counts``:
     (failures, successes) labelled so far; ``positions`` (M, 3) and ``tried`` (K, 3): the
     candidates and the points already tried, in the device's frame (metres), when known;
-    ``earlier(k)``: the classifier fitted without its last k labels (None when unknown).
+    ``earlier(k)``: the classifier fitted without its last k labels (None when unknown);
+    ``tried_labels`` (K,): whether the skill succeeded at each of ``tried``, when known.
     """
 
     features: np.ndarray
@@ -54,6 +55,7 @@ class Query:
     positions: np.ndarray | None = None
     tried: np.ndarray | None = None
     earlier: Callable[[int], Any] | None = None
+    tried_labels: np.ndarray | None = None
 
     def __len__(self) -> int:
         return len(self.features)
@@ -82,7 +84,10 @@ class Active(QueryStrategy):
     failures: it hardly ever fails); ``refuse_one_sided``: nor does it stop while the classifier
     predicts one class for every candidate (with ``"stable"``, only failures everywhere). ``stop``: ``"support_margin"`` (the paper) or ``"stable"`` (the
     classifier without its last ``stable_labels`` labels agrees with the current one on this
-    view's candidates with Cohen's κ ≥ ``stable_kappa``).
+    view's candidates with Cohen's κ ≥ ``stable_kappa``). ``widen_depth`` > 0 (the paper: 0):
+    where the stop rule would end learning, first a widening probe
+    (:func:`learning.widening.widening_probe`, within ``widen_step`` of a success) while the
+    predicted success region holds no point that far from every predicted failure.
     """
 
     name = "active"
@@ -91,7 +96,8 @@ class Active(QueryStrategy):
 
     def __init__(self, stop: str = "support_margin", min_per_class: int = 5,
                  refuse_one_sided: bool = True, stable_labels: int = 3,
-                 stable_kappa: float = 0.9):
+                 stable_kappa: float = 0.9, widen_depth: float = 0.0,
+                 widen_step: float = 0.015):
         if stop not in STOP_RULES:
             raise ValueError(f"The 'stop' parameter of Active must be one of {STOP_RULES}. "
                              f"Got {stop!r} instead.")
@@ -100,6 +106,8 @@ class Active(QueryStrategy):
         self.refuse_one_sided = bool(refuse_one_sided)
         self.stable_labels = int(stable_labels)
         self.stable_kappa = float(stable_kappa)
+        self.widen_depth = float(widen_depth)
+        self.widen_step = float(widen_step)
 
     def select(self, query: Query) -> Pick:
         if len(query) == 0:
@@ -107,10 +115,29 @@ class Active(QueryStrategy):
         if query.model is None:
             return Random().select(query)
         if self.stop == "support_margin":
-            return schohn_cohn(query.model, query.features, labelled_counts=query.counts,
+            pick = schohn_cohn(query.model, query.features, labelled_counts=query.counts,
                                min_per_class=self.min_per_class,
                                refuse_one_sided=self.refuse_one_sided)
-        return self._stable(query)
+        else:
+            pick = self._stable(query)
+        if pick.index is None and pick.converged:
+            return self._widened(query, pick)
+        return pick
+
+    def _widened(self, query: Query, converged: Pick) -> Pick:
+        """A widening probe instead of stopping, where one is due; else ``converged``."""
+        if (self.widen_depth <= 0 or query.positions is None or query.tried is None
+                or query.tried_labels is None):
+            return converged
+        from learning.widening import widening_probe
+        decision = np.asarray(query.model.decision_function(query.features), float)
+        probe = widening_probe(query.positions, decision, query.tried, query.tried_labels,
+                               depth=self.widen_depth, step=self.widen_step)
+        if probe is None:
+            return converged
+        index, reason = probe
+        return Pick(index, False, f"{reason}; then {converged.reason}",
+                    abs(float(decision[index])))
 
     def _stable(self, query: Query) -> Pick:
         decision = np.asarray(query.model.decision_function(query.features), float)

@@ -4,7 +4,7 @@ import sqlite3
 
 import numpy as np
 
-from benchmarks.bench_lifelong import _trained_copy, to_markdown
+from benchmarks.bench_lifelong import trained_copy, to_markdown
 from learning import DeviceStore, Example
 
 
@@ -16,7 +16,7 @@ def test_the_trained_copy_drops_the_trial_examples_and_leaves_the_store(tmp_path
             store.append("dev", "up", Example(np.zeros(4), True, np.zeros(3), tag=tag))
     copy_dir = tmp_path / "copy"
     copy_dir.mkdir()
-    copy = _trained_copy(source, copy_dir)
+    copy = trained_copy(source, copy_dir)
     count = lambda p: sqlite3.connect(p).execute("SELECT COUNT(*) FROM examples").fetchone()[0]
     assert (count(source), count(copy)) == (3, 2)
 

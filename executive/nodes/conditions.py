@@ -51,10 +51,11 @@ class Converged(ExecutiveNode):
                             if i not in state.tried], dtype=int)
         if not untried.size:
             return self.succeed("converged: every candidate of this view is labelled")
-        from executive.querying import borrows, build_query, make_strategy
+        from executive.querying import borrows, build_query, make_strategy, widens
         query = build_query(self.handles, device, skill, state.capture, untried)
         pick = make_strategy("active", self.handles["settings"], self.handles,
-                             borrowed=borrows(self.handles, device, skill)).select(query)
+                             borrowed=borrows(self.handles, device, skill),
+                             widen=widens(self.handles, device)).select(query)
         if pick.index is None and pick.converged:
             state.converged = True
             return self.succeed(f"converged: {pick.reason}")

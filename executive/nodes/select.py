@@ -176,11 +176,12 @@ class SelectPoint(ExecutiveNode):
         return untried[int(i)], reason
 
     def _learning(self, strategy, model, capture, untried, state):
-        from executive.querying import borrows, build_query, make_strategy
+        from executive.querying import borrows, build_query, make_strategy, widens
         device, skill = self.config["device"], self.config["skill"]
         query = build_query(self.handles, device, skill, capture, untried)
         pick = make_strategy(strategy, self.handles["settings"], self.handles,
-                             borrowed=borrows(self.handles, device, skill)).select(query)
+                             borrowed=borrows(self.handles, device, skill),
+                             widen=widens(self.handles, device)).select(query)
         if pick.index is None:
             state.converged = bool(pick.converged)
             if self.config["when_converged"] == "closest" and len(untried):
