@@ -96,7 +96,8 @@ class Settings:
     success and farther from every labelled failure than any success so far (or
     ``widen_depth`` from them), the farthest such (``learning.widening``: active learning
     labels the edge of the success region, and the classifier predicts failure wherever it has
-    no label near); only on devices of the kinds in ``widen_kinds`` (empty: every kind) — the
+    no label near); not for a skill that borrows (the lenders' examples were widened where they
+    were learned), and only on devices of the kinds in ``widen_kinds`` (empty: every kind) — the
     default leaves drawers out: their handles are small regions, bounded all round, where the
     probes cost labels and bought no first tries (BENCHMARKS.md, session 17).
 

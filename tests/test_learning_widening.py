@@ -132,18 +132,23 @@ def test_the_executive_query_carries_where_each_try_succeeded(tmp_path):
 
 def test_only_the_widened_kinds_probe(tmp_path):
     """widens() reads the device's kind from the store: the default widens rockers and toggles,
-    not drawers; an empty widen_kinds widens every kind; make_strategy(widen=False) gives an
-    Active that stops where the stop rule says."""
+    not drawers; an empty widen_kinds widens every kind; a skill that borrows never widens;
+    make_strategy(widen=False) gives an Active that stops where the stop rule says."""
+    from types import SimpleNamespace
+
     from executive.querying import widens
     from learning import DeviceRecord, DeviceStore
     with DeviceStore.open(tmp_path / "s.db") as store:
         for name, kind in (("sw", "toggle"), ("dr", "drawer")):
             store.add_device(DeviceRecord(name, "home", kind, ("a", "b"), (0, 0, 0),
                                           np.zeros(3), ((0.0, 0.0, 0.0),)))
-        handles = {"store": store, "settings": Settings()}
-        assert widens(handles, "sw") and not widens(handles, "dr")
-        assert widens(handles, "unknown")
+        lends = {"sw": 0, "dr": 0}
+        models = SimpleNamespace(borrowed=lambda device, skill: [None] * lends[device])
+        handles = {"store": store, "settings": Settings(), "models": models}
+        assert widens(handles, "sw", "up") and not widens(handles, "dr", "open")
         handles["settings"] = Settings(widen_kinds=())
-        assert widens(handles, "dr")
+        assert widens(handles, "dr", "open")
+        lends["dr"] = 3                  # borrowing: the lenders' examples fill the region
+        assert not widens(handles, "dr", "open")
     assert make_strategy("active", Settings(), widen=False).widen_depth == 0.0
     assert parse_overrides(["widen_kinds=rocker,drawer"]) == {"widen_kinds": ("rocker", "drawer")}

@@ -55,7 +55,7 @@ class Converged(ExecutiveNode):
         query = build_query(self.handles, device, skill, state.capture, untried)
         pick = make_strategy("active", self.handles["settings"], self.handles,
                              borrowed=borrows(self.handles, device, skill),
-                             widen=widens(self.handles, device)).select(query)
+                             widen=widens(self.handles, device, skill)).select(query)
         if pick.index is None and pick.converged:
             state.converged = True
             return self.succeed(f"converged: {pick.reason}")

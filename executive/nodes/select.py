@@ -181,7 +181,7 @@ class SelectPoint(ExecutiveNode):
         query = build_query(self.handles, device, skill, capture, untried)
         pick = make_strategy(strategy, self.handles["settings"], self.handles,
                              borrowed=borrows(self.handles, device, skill),
-                             widen=widens(self.handles, device)).select(query)
+                             widen=widens(self.handles, device, skill)).select(query)
         if pick.index is None:
             state.converged = bool(pick.converged)
             if self.config["when_converged"] == "closest" and len(untried):
