@@ -8,10 +8,10 @@ successes: execution then acts about a centimetre from where the patch ends, oft
 skill stops working too, and a base that stops a little differently misses. Before the stop
 rule may end learning, :func:`widening_probe` asks for one more label where the region may go
 on: next to a labelled success, farther from every labelled failure than any success so far.
-A success there grows the region; a failure bounds it. It asks nothing once the predicted success region holds a point
-``depth`` from every predicted failure — room for the base's and the arm's errors — or once no
-such place is left: each probe lies half a ``step`` or more from every labelled success, so a
-run of successful probes covers new ground and ends.
+A success there grows the region; a failure bounds it. It asks nothing once the predicted
+success region holds a point ``depth`` from every predicted failure — room for the base's and
+the arm's errors — or once no such place is left: each probe lies half a ``step`` or more from
+every labelled success, so a run of successful probes covers new ground and ends.
 """
 from __future__ import annotations
 
