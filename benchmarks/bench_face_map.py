@@ -51,14 +51,13 @@ def _settings_and_store(run: Path, device: str, folder: Path, home: str | None):
     from benchmarks.bench_lifelong import trained_copy
     from executive.evaluation.config import EvalConfig
     from executive.evaluation.device import make_settings
-    found = [f for f in sorted((run / "results").glob("*.json"))
-             if json.loads(f.read_text())["device"] == device
-             and home in (None, json.loads(f.read_text())["home"])]
+    results = [json.loads(f.read_text()) for f in sorted((run / "results").glob("*.json"))]
+    found = [r for r in results if r["device"] == device and home in (None, r["home"])]
     if len(found) != 1:
         where = f"'{device}'" + (f" in '{home}'" if home else "")
         raise SystemExit(f"{run}: {len(found)} results for {where}"
                          + (" — name its home with --world" if found else ""))
-    result = json.loads(found[0].read_text())
+    result = found[0]
     cfg = EvalConfig.from_dict(result["config"])
     store = trained_copy(run / "stores" / f"{result['home']}__{device}.sqlite", folder)
     return result["home"], cfg, make_settings(cfg), store

@@ -83,12 +83,14 @@ def build_query(handles: dict[str, Any], device: str, skill: str, capture, untri
                  lambda k: models.earlier(device, skill, k), labels)
 
 
-def widens(handles: dict[str, Any], device: str, skill: str) -> bool:
+def widens(handles: dict[str, Any], device: str, skill: str,
+           borrowed: bool | None = None) -> bool:
     """Whether learning (device, skill) probes its success region before it stops: the
     device's kind is in the settings' ``widen_kinds`` (every kind when that is empty, or when
     the store does not know the device) and the skill does not borrow other devices' examples
-    (theirs were widened where they were learned, and fill its region)."""
-    if borrows(handles, device, skill):
+    (theirs were widened where they were learned, and fill its region; ``borrowed``: what
+    :func:`borrows` says, when the caller already asked)."""
+    if borrows(handles, device, skill) if borrowed is None else borrowed:
         return False
     kinds = handles["settings"].widen_kinds
     if not kinds:

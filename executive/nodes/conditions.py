@@ -53,9 +53,9 @@ class Converged(ExecutiveNode):
             return self.succeed("converged: every candidate of this view is labelled")
         from executive.querying import borrows, build_query, make_strategy, widens
         query = build_query(self.handles, device, skill, state.capture, untried)
-        pick = make_strategy("active", self.handles["settings"], self.handles,
-                             borrowed=borrows(self.handles, device, skill),
-                             widen=widens(self.handles, device, skill)).select(query)
+        borrowed = borrows(self.handles, device, skill)
+        pick = make_strategy("active", self.handles["settings"], self.handles, borrowed=borrowed,
+                             widen=widens(self.handles, device, skill, borrowed)).select(query)
         if pick.index is None and pick.converged:
             state.converged = True
             return self.succeed(f"converged: {pick.reason}")

@@ -179,9 +179,9 @@ class SelectPoint(ExecutiveNode):
         from executive.querying import borrows, build_query, make_strategy, widens
         device, skill = self.config["device"], self.config["skill"]
         query = build_query(self.handles, device, skill, capture, untried)
-        pick = make_strategy(strategy, self.handles["settings"], self.handles,
-                             borrowed=borrows(self.handles, device, skill),
-                             widen=widens(self.handles, device, skill)).select(query)
+        borrowed = borrows(self.handles, device, skill)
+        pick = make_strategy(strategy, self.handles["settings"], self.handles, borrowed=borrowed,
+                             widen=widens(self.handles, device, skill, borrowed)).select(query)
         if pick.index is None:
             state.converged = bool(pick.converged)
             if self.config["when_converged"] == "closest" and len(untried):
